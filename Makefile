@@ -1,0 +1,27 @@
+# The two commands of the README: `make reproduce` and `make test`.
+# Both build .venv from environment.txt when it is missing or older than it.
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
+
+.PHONY: reproduce test clean-venv
+
+$(STAMP): environment.txt pyproject.toml
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
+	touch $(STAMP)
+
+# Execute every notebook in place, in name order, each in a fresh kernel; they write figures/.
+reproduce: $(STAMP)
+	MPLBACKEND=Agg $(PY) tools/run_notebooks.py $(NOTEBOOKS)
+
+# Unit tests and every notebook under nbval (full mode), in one pytest run.
+test: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m pytest --nbval -q
+
+clean-venv:
+	rm -rf $(VENV)

@@ -1,0 +1,32 @@
+"""The SymPy symbols every derivation shares, named as in the paper.
+
+Import these rather than creating new symbols, so that an expression built in a
+notebook and one built in the library are the same expression.
+"""
+import sympy as sp
+from sympy.physics.mechanics import dynamicsymbols
+
+#: Time.
+t = sp.symbols("t", real=True)
+
+#: Parameters of Table I (all positive; d >= 0 is not expressible, so d is positive here).
+m_a, m_w, I_a, I_m, I_w, L, d, R = sp.symbols("m_a m_w I_a I_m I_w L d R", positive=True)
+#: Controller gains of (18) and (26).
+k1, k2, k3, k4 = sp.symbols("k1:5", positive=True)
+
+#: Generalised coordinates: position (x, y) of the reference point (A or C), heading phi,
+#: wheel angles theta_R, theta_L.
+x, y, phi, theta_R, theta_L = dynamicsymbols("x y phi theta_R theta_L")
+#: Forward velocity v of the axle midpoint C (equal to the forward velocity of A) and yaw rate omega.
+v, omega = dynamicsymbols("v omega")
+#: Wheel torques.
+tau_R, tau_L = dynamicsymbols("tau_R tau_L")
+
+PARAMETERS = (m_a, m_w, I_a, I_m, I_w, L, d, R)
+GAINS = (k1, k2, k3, k4)
+
+
+def substitutions(params):
+    """{symbol: value} for a RobotParameters instance (parameters and gains)."""
+    values = params.as_dict()
+    return {s: values[s.name] for s in PARAMETERS + GAINS}
