@@ -17,11 +17,11 @@ $(STAMP): environment.txt pyproject.toml
 
 # Execute every notebook in place, in name order, each in a fresh kernel; they write figures/.
 reproduce: $(STAMP)
-	MPLBACKEND=Agg $(PY) tools/run_notebooks.py $(NOTEBOOKS)
+	$(PY) tools/run_notebooks.py $(NOTEBOOKS)
 
 # Unit tests and every notebook under nbval (full mode), in one pytest run.
 test: $(STAMP)
-	MPLBACKEND=Agg $(PY) -m pytest --nbval -q
+	$(PY) -m pytest --nbval -q
 
 clean-venv:
 	rm -rf $(VENV)

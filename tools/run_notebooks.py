@@ -38,7 +38,7 @@ def run(path: pathlib.Path, timeout: int = 600) -> float:
 def main(argv):
     if not argv:
         sys.exit(__doc__)
-    for name in sorted(argv):
+    for name in argv:  # the order given (the Makefile gives name order per folder)
         path = pathlib.Path(name)
         print(f"{path}: {run(path):.1f} s", flush=True)
 
