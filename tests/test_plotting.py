@@ -1,0 +1,44 @@
+"""Figures are saved byte-identically, with no dates or software stamps."""
+import hashlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pytest  # noqa: E402
+
+from ddmr.plotting import apply_style, save_figure  # noqa: E402
+
+
+def _draw_and_save(directory):
+    apply_style()
+    fig, ax = plt.subplots()
+    ax.plot([0, 1, 2], [0, 1, 4], label="robot")
+    ax.set_xlabel("t (s)")
+    ax.legend()
+    paths = save_figure(fig, "probe", directory)
+    plt.close(fig)
+    return {p.suffix: p.read_bytes() for p in paths}
+
+
+def test_two_saves_are_byte_identical(tmp_path):
+    first = _draw_and_save(tmp_path / "a")
+    second = _draw_and_save(tmp_path / "b")
+    assert set(first) == {".svg", ".png"}
+    for suffix in first:
+        assert hashlib.sha256(first[suffix]).digest() == hashlib.sha256(second[suffix]).digest()
+
+
+def test_no_stamps(tmp_path):
+    files = _draw_and_save(tmp_path)
+    assert b"<dc:date>" not in files[".svg"]
+    assert b"Matplotlib v" not in files[".svg"]
+    assert b"Software" not in files[".png"]
+
+
+@pytest.mark.parametrize("bad", ["", "sub/name", "fig.png"])
+def test_bad_names(tmp_path, bad):
+    fig = plt.figure()
+    with pytest.raises(ValueError, match="name"):
+        save_figure(fig, bad, tmp_path)
+    plt.close(fig)
