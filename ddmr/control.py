@@ -1,0 +1,228 @@
+"""The backstepping tracking controller of Section IV, eqs (14)-(29), built once.
+
+The design follows the paper's two steps, for a tracked point that moves as a unicycle,
+x' = v cos phi, y' = v sin phi, phi' = omega.  That is the axle midpoint C: the paper's
+(15) holds for C and not for its point A (erratum E23), so the law and its proof are C's.
+
+  error pose (14)      q_e = [x_e, y_e, phi_e] = R(phi)^T (q_r - q)
+  error dynamics (15)  q_e', by differentiating (14) along the kinematics
+  step 1 (16)-(18)     V1 = (x_e^2 + y_e^2)/2 + 1 - cos phi_e and the virtual control
+                       nu_d = [v_d, omega_d], which make V1' = -k1 x_e^2 - k2 sin^2 phi_e
+  step 2 (20)-(28)     e = [e4, e5] = nu_d - nu, V2 = V1 + (e4^2 + e5^2)/2, and the
+                       acceleration u = nu' solved from e4' = -x_e - k3 e4,
+                       e5' = -sin phi_e - k4 e5, which gives (28):
+                       V2' = -k1 x_e^2 - k2 sin^2 phi_e - k3 e4^2 - k4 e5^2.
+
+Only nu_d (18) is typed, because it is a design choice; the error dynamics and the
+acceleration law are derived.  Expressions use the plain symbols x_e, y_e, phi_e for the
+error pose, v_r_dot, omega_r_dot for the reference's accelerations and u1, u2 for nu'.
+control_law() turns the law into a fast numeric function for the simulation.
+"""
+from __future__ import annotations
+
+import functools
+
+import sympy as sp
+from sympy.physics.mechanics import dynamicsymbols
+
+from .parameters import RobotParameters
+from .symbols import d, k1, k2, k3, k4, omega, phi, substitutions, v, x, y
+
+#: The time inside the dynamicsymbols (ddmr.symbols.t is a different, real Symbol).
+t = dynamicsymbols._t
+
+#: The reference trajectory: pose (x_r, y_r, phi_r) and velocities (v_r, omega_r), with
+#: x_r' = v_r cos phi_r, y_r' = v_r sin phi_r, phi_r' = omega_r (Sec. IV.A).
+x_r, y_r, phi_r, v_r, omega_r = dynamicsymbols("x_r y_r phi_r v_r omega_r")
+
+#: The error pose (14) as plain symbols, the variables of (15)-(29).
+x_e, y_e, phi_e = sp.symbols("x_e y_e phi_e")
+#: The reference's accelerations v_r', omega_r' (known, as the reference is given).
+v_r_dot, omega_r_dot = sp.symbols("vdot_r omegadot_r")
+#: The auxiliary input u = nu' of (12), (19) (the same Symbols as ddmr.dynamics' u1, u2).
+u1, u2 = sp.symbols("u1 u2")
+
+#: The error pose as functions of time, used only while differentiating.
+_ERROR_OF_T = dict(zip((x_e, y_e, phi_e), dynamicsymbols("x_e y_e phi_e")))
+
+#: [x', y', phi'] of the tracked point: the unicycle point C, and the paper's point A (6).
+KINEMATICS = {
+    "C": (v * sp.cos(phi), v * sp.sin(phi), omega),
+    "A": (v * sp.cos(phi) - d * omega * sp.sin(phi), v * sp.sin(phi) + d * omega * sp.cos(phi), omega),
+}
+VARIANTS = ("corrected", "printed")
+BACKENDS = ("math", "numpy")
+
+#: Argument and output names of the function that control_law() returns.
+CONTROL_LAW_ARGS = ("x", "y", "phi", "v", "omega", "x_r", "y_r", "phi_r", "v_r", "omega_r",
+                    "v_r_dot", "omega_r_dot")
+CONTROL_LAW_OUTPUTS = ("u1", "u2", "x_e", "y_e", "phi_e", "e4", "e5")
+
+
+def _check(name, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def rotation(angle):
+    """R(angle) (3x3), the planar rotation by `angle` about the vertical, pose angle unchanged.
+
+    Its transpose (= inverse) maps inertial differences into the robot frame in (14).
+    """
+    c, s = sp.cos(angle), sp.sin(angle)
+    return sp.ImmutableMatrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def _error_matrix(variant):
+    _check("variant", variant, VARIANTS)
+    matrix = sp.Matrix(rotation(phi).T)
+    if variant == "printed":
+        matrix[1, 0] = -matrix[1, 0]  # (14) prints +sin(phi_c) in row 2, column 1 (erratum E21)
+    return sp.ImmutableMatrix(matrix)
+
+
+@functools.lru_cache(maxsize=None)
+def error_pose(variant="corrected"):
+    """[x_e, y_e, phi_e]^T (3x1) of (14) in terms of x, y, phi, x_r, y_r, phi_r.
+
+    variant="corrected": R(phi)^T (q_r - q); variant="printed": the matrix as printed in
+    (14), whose (2,1) entry is +sin(phi) (not a rotation; erratum E21).
+    phi_e = phi_r - phi is not wrapped: the law uses it only through sin and cos.
+    """
+    return sp.ImmutableMatrix(_error_matrix(variant) * sp.Matrix([x_r - x, y_r - y, phi_r - phi]))
+
+
+def _eliminate_heading(expr):
+    """Cancel cos^2 phi + sin^2 phi = 1 in an expanded trigonometric polynomial."""
+    expr = sp.expand(sp.expand_trig(expr))
+    return sp.expand(expr.subs(sp.sin(phi) ** 2, 1 - sp.cos(phi) ** 2))
+
+
+@functools.lru_cache(maxsize=None)
+def error_dynamics(kinematics="C"):
+    """q_e' (3x1), the paper's (15), in x_e, y_e, phi_e, v, omega, v_r, omega_r (and d for "A").
+
+    Differentiates the corrected (14) along the kinematics of the tracked point
+    (kinematics="C": the unicycle point; "A": the paper's (6)) and of the reference, then
+    writes q_r - q = R(phi) q_e.  For "C" this is (15); for "A" the y_e' row gains -d omega
+    (erratum E23).
+    """
+    _check("kinematics", kinematics, tuple(KINEMATICS))
+    xd, yd, phid = KINEMATICS[kinematics]
+    rates = {x.diff(t): xd, y.diff(t): yd, phi.diff(t): phid,
+             x_r.diff(t): v_r * sp.cos(phi_r), y_r.diff(t): v_r * sp.sin(phi_r), phi_r.diff(t): omega_r}
+    back = {x_r: x + sp.cos(phi) * x_e - sp.sin(phi) * y_e,
+            y_r: y + sp.sin(phi) * x_e + sp.cos(phi) * y_e,
+            phi_r: phi + phi_e}
+    rows = [_eliminate_heading(row.xreplace(rates).xreplace(back)) for row in error_pose().diff(t)]
+    leftover = {s for row in rows for s in (x, y, phi) if row.has(s)}
+    if leftover:  # a guard: the error dynamics must not depend on the absolute pose
+        raise RuntimeError(f"error dynamics still depend on {sorted(map(str, leftover))}")
+    return sp.ImmutableMatrix(rows)
+
+
+def time_derivative(expr, kinematics="C"):
+    """d/dt of an expression in x_e, y_e, phi_e, v, omega, v_r, omega_r along the error dynamics.
+
+    q_e' comes from error_dynamics(kinematics); v', omega' are written u1, u2 (the
+    closed loop nu' = u of (12)); v_r', omega_r' are written v_r_dot, omega_r_dot.  Used for
+    (17), (21), (25) and V2'' in the proof.  The result is expanded.
+    """
+    rates = error_dynamics(kinematics)
+    of_t = _ERROR_OF_T
+    derivative = sp.diff(sp.sympify(expr).xreplace(of_t), t)
+    replace = {f.diff(t): rate.xreplace(of_t) for f, rate in zip(of_t.values(), rates)}
+    replace.update({v.diff(t): u1, omega.diff(t): u2,
+                    v_r.diff(t): v_r_dot, omega_r.diff(t): omega_r_dot})
+    derivative = derivative.xreplace(replace).xreplace({f: s for s, f in of_t.items()})
+    if derivative.has(sp.Derivative):
+        raise ValueError(f"expr must be a function of the error state and velocities only, got {expr!r}")
+    return sp.expand(derivative)
+
+
+def virtual_control():
+    """(v_d, omega_d), the virtual velocity control of step 1, the paper's (18).
+
+    v_d = k1 x_e + v_r cos phi_e, omega_d = k2 sin phi_e + omega_r + y_e v_r.
+    (The term y_e v_r carries a hidden weight of 1 rad/m^2, erratum E27.)
+    """
+    return (k1 * x_e + v_r * sp.cos(phi_e),
+            k2 * sp.sin(phi_e) + omega_r + y_e * v_r)
+
+
+def velocity_errors():
+    """(e4, e5) = nu_d - nu, the paper's (20)."""
+    v_d, omega_d = virtual_control()
+    return v_d - v, omega_d - omega
+
+
+def lyapunov_V1():
+    """V1 = x_e^2/2 + y_e^2/2 + 1 - cos phi_e, the paper's (16)."""
+    return x_e**2 / 2 + y_e**2 / 2 + 1 - sp.cos(phi_e)
+
+
+def lyapunov_V2():
+    """V2 = V1 + e4^2/2 + e5^2/2, the paper's (24), in the state (q_e, v, omega) and the reference."""
+    e4, e5 = velocity_errors()
+    return lyapunov_V1() + e4**2 / 2 + e5**2 / 2
+
+
+@functools.lru_cache(maxsize=None)
+def _corrected_law():
+    e4, e5 = velocity_errors()
+    # V2' = -k1 x_e^2 - k2 sin^2 phi_e + e4 (x_e + e4') + e5 (sin phi_e + e5') along (15),
+    # (20) and nu' = u; choosing each bracket as -k3 e4, -k4 e5 gives (28).
+    targets = ((u1, x_e + time_derivative(e4) + k3 * e4),
+               (u2, sp.sin(phi_e) + time_derivative(e5) + k4 * e5))
+    law = []
+    for unknown, bracket in targets:
+        (solution,) = sp.solve(bracket, unknown, simplify=False)
+        law.append(sp.expand(solution))
+    return tuple(law)
+
+
+@functools.lru_cache(maxsize=None)
+def acceleration_law(variant="corrected"):
+    """(u1, u2), the acceleration law (26)/(27) after (15) is substituted.
+
+    In x_e, y_e, phi_e, v, omega, v_r, omega_r, v_r_dot, omega_r_dot and k1..k4; no
+    derivative of the robot's own velocities appears (erratum E37).
+    variant="corrected": derived from V2 (it gives (28)); variant="printed": (27) as
+    printed, whose u1 has v_r cos(phi_e) where the derivation gives v_r' cos(phi_e)
+    (erratum E32); u2 is the same in both.
+    """
+    _check("variant", variant, VARIANTS)
+    law1, law2 = _corrected_law()
+    if variant == "printed":
+        law1 = sp.expand(law1.subs(v_r_dot, v_r))  # v_r' occurs in u1 only in v_r' cos(phi_e)
+    return law1, law2
+
+
+@functools.lru_cache(maxsize=None)
+def _numeric_law(params, variant, error_variant, backend):
+    values = substitutions(params)
+    e4, e5 = velocity_errors()
+    outputs = [*acceleration_law(variant), x_e, y_e, phi_e, e4, e5]
+    pose = dict(zip((x_e, y_e, phi_e), error_pose(error_variant)))
+    plain = sp.symbols(CONTROL_LAW_ARGS)
+    functions = dict(zip((x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r), plain))
+    functions.update({v_r_dot: plain[10], omega_r_dot: plain[11]})
+    exprs = [sp.sympify(out).xreplace(pose).xreplace(values).xreplace(functions) for out in outputs]
+    return sp.lambdify(plain, tuple(exprs), modules=backend, cse=True)
+
+
+def control_law(params, variant="corrected", error_variant="corrected", backend="math"):
+    """A fast numeric version of the law (14), (20), (27) for the simulation.
+
+    Returns f(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot)
+    -> (u1, u2, x_e, y_e, phi_e, e4, e5), generated by sympy.lambdify with cse=True from
+    acceleration_law(variant), error_pose(error_variant) and velocity_errors(), with the gains
+    of `params` (a RobotParameters).  (x, y) is the tracked point (C for the law as derived).
+    backend="math": scalars (fast, for a step-by-step integrator); "numpy": arrays.
+    """
+    if not isinstance(params, RobotParameters):
+        raise ValueError(f"params must be a RobotParameters, got {params!r}")
+    _check("variant", variant, VARIANTS)
+    _check("error_variant", error_variant, VARIANTS)
+    _check("backend", backend, BACKENDS)
+    return _numeric_law(params, variant, error_variant, backend)
