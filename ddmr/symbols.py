@@ -6,8 +6,8 @@ notebook and one built in the library are the same expression.
 import sympy as sp
 from sympy.physics.mechanics import dynamicsymbols
 
-#: Time.
-t = sp.symbols("t", real=True)
+#: Time: the very symbol the dynamicsymbols below depend on, so that d/dt of them works.
+t = dynamicsymbols._t
 
 #: Parameters of Table I (all positive; d >= 0 is not expressible, so d is positive here).
 m_a, m_w, I_a, I_m, I_w, L, d, R = sp.symbols("m_a m_w I_a I_m I_w L d R", positive=True)
