@@ -1,0 +1,219 @@
+"""Kinematics of the differential-drive robot: positions, constraints, velocity maps.
+
+Section II of the paper, eqs (1)-(6), derived here once for either reference point.
+
+Generalised coordinates q = [x, y, phi, theta_R, theta_L], where (x, y) is the reference
+point: "A" (the paper's choice, the centre of mass of the base, a distance d ahead of the
+axle midpoint C on the symmetry axis) or "C".  Quasi-velocities nu = [v, omega]: v is the
+forward speed of C (equal to the forward component of A's velocity) and omega = phi'.
+
+Everything is derived from the positions of A, C and the wheel centres P_R, P_L: the
+velocities by differentiation, the constraint matrix Lambda (4) as the Jacobian of the
+constraint velocities with respect to q', and the velocity map S (6) as the solution of
+the constraints together with the definitions of v and omega.  Results are cached and
+immutable, so the notebooks and the simulation share one build.
+"""
+from __future__ import annotations
+
+import functools
+import inspect
+
+import sympy as sp
+
+from .symbols import L, R, d, omega, phi, theta_L, theta_R, v, x, y
+
+#: The time the shared dynamicsymbols depend on.  Differentiate with respect to this:
+#: ddmr.symbols.t is declared real=True and so is a different Symbol from the t inside
+#: x(t), y(t), ... (x.diff(ddmr.symbols.t) == 0).
+t = x.args[0]
+
+POINTS = ("A", "C")
+
+
+_SIN, _COS = sp.symbols("sin_phi cos_phi")
+
+
+def trig_reduce(expr):
+    """expr with sin(phi)^2 replaced by 1 - cos(phi)^2, in numerator and denominator.
+
+    A polynomial in sin(phi), cos(phi) has exactly one such form (linear in sin(phi)), so
+    this is a canonical form for them, and polynomial remainders are much faster than
+    trigsimp.  For a quotient it reduces numerator and denominator separately (canonical
+    when the denominator is free of phi, as everywhere in ddmr).
+    """
+    e = sp.together(sp.expand(sp.sympify(expr).xreplace({sp.sin(phi): _SIN, sp.cos(phi): _COS})))
+    num, den = sp.fraction(e)
+    unit = _SIN**2 + _COS**2 - 1
+    num, den = (sp.rem(sp.expand(part), unit, _SIN) if part.has(_SIN) else part
+                for part in (num, den))
+    return (num / den).xreplace({_SIN: sp.sin(phi), _COS: sp.cos(phi)})
+
+
+def tidy(expr):
+    """trig_reduce, expanded: the form every trigonometric entry in ddmr is stored in."""
+    return sp.expand(trig_reduce(expr))
+
+
+def _tidy_matrix(m):
+    return sp.ImmutableMatrix(sp.Matrix(m).applyfunc(tidy))
+
+
+def solve_linear(system, rhs):
+    """system^-1 rhs as adjugate * rhs / det, tidied (no pivoting on sin(phi) or cos(phi))."""
+    system = sp.Matrix(system)
+    det = tidy(system.det())
+    if det == 0:
+        raise ValueError("singular system")
+    return _tidy_matrix(system.adjugate() * sp.Matrix(rhs) / det)
+
+
+def _check_point(point):
+    if not isinstance(point, str) or point not in POINTS:
+        raise ValueError(f"point must be 'A' or 'C', got {point!r}")
+
+
+def cached_per_point(*point_arguments):
+    """functools.lru_cache that first checks the named arguments are "A" or "C".
+
+    Checking before the cache is consulted makes an unknown or unhashable point raise
+    ValueError (naming it) rather than TypeError.
+    """
+    names = point_arguments or ("point",)
+
+    def decorate(func):
+        cached = functools.lru_cache(maxsize=None)(func)
+        signature = inspect.signature(func)
+
+        @functools.wraps(func)
+        def wrapper(*args, **kwargs):
+            bound = signature.bind(*args, **kwargs)
+            bound.apply_defaults()
+            for name in names:
+                _check_point(bound.arguments[name])
+            return cached(*bound.args)
+
+        wrapper.cache_clear = cached.cache_clear
+        return wrapper
+
+    return decorate
+
+
+def q_vector():
+    """Generalised coordinates q = [x, y, phi, theta_R, theta_L]^T (5x1)."""
+    return sp.ImmutableMatrix([x, y, phi, theta_R, theta_L])
+
+
+def q_dot_vector():
+    """q' (5x1): the time derivatives of q_vector()."""
+    return q_vector().diff(t)
+
+
+def nu_vector():
+    """Quasi-velocities nu = [v, omega]^T (the paper's nu in (5), (6))."""
+    return sp.ImmutableMatrix([v, omega])
+
+
+def heading():
+    """Unit vector e = (cos phi, sin phi) along the symmetry axis (forward)."""
+    return sp.ImmutableMatrix([sp.cos(phi), sp.sin(phi)])
+
+
+def lateral():
+    """Unit vector n = (-sin phi, cos phi), to the left of the heading."""
+    return sp.ImmutableMatrix([-sp.sin(phi), sp.cos(phi)])
+
+
+@cached_per_point()
+def point_positions(point):
+    """Positions {"A", "C", "P_R", "P_L"} (2x1) in the coordinates of `point`.
+
+    (x, y) is the position of `point`; A = C + d e; the wheel centres are
+    P_R = C - L n (right of the heading) and P_L = C + L n.  The wheels' contact points
+    lie directly below P_R and P_L, so they have the same horizontal position and
+    velocity (the paper uses P_R, P_L in (1), (2) without defining them).
+    """
+    ref = sp.ImmutableMatrix([x, y])
+    if point == "A":
+        A = ref
+        C = A - d * heading()
+    else:
+        C = ref
+        A = C + d * heading()
+    return {"A": A, "C": C, "P_R": C - L * lateral(), "P_L": C + L * lateral()}
+
+
+@cached_per_point()
+def point_velocities(point):
+    """Time derivatives of point_positions(point): (1) for P_R and (2) for P_L about A."""
+    return {name: sp.ImmutableMatrix(pos.diff(t)) for name, pos in point_positions(point).items()}
+
+
+@cached_per_point()
+def constraint_velocities(point):
+    """The three constraint expressions, each linear in q' and zero on every allowed motion.
+
+    [ n . C'                  (no lateral slip of the axle; equivalently of either wheel),
+      e . P_R' - R theta_R'   (pure rolling of the right wheel),
+      e . P_L' - R theta_L'   (pure rolling of the left wheel) ].
+    """
+    vel = point_velocities(point)
+    e, n = heading(), lateral()
+    rows = [n.dot(vel["C"]),
+            e.dot(vel["P_R"]) - R * theta_R.diff(t),
+            e.dot(vel["P_L"]) - R * theta_L.diff(t)]
+    return _tidy_matrix(rows)
+
+
+@cached_per_point()
+def constraint_matrix(point):
+    """Lambda(q) (3x5) with Lambda q' = 0, the paper's (3), (4) for point "A".
+
+    Rows: lateral no-slip, right rolling, left rolling.  Obtained as the Jacobian of
+    constraint_velocities(point) with respect to q'.
+    """
+    return _tidy_matrix(sp.Matrix(constraint_velocities(point)).jacobian(q_dot_vector()))
+
+
+@cached_per_point()
+def quasi_velocity_definitions(point):
+    """D (2x5) with D q' = nu: v = e . C' (forward speed of C) and omega = phi'."""
+    vel = point_velocities(point)
+    defs = sp.Matrix([heading().dot(vel["C"]), phi.diff(t)])
+    return _tidy_matrix(defs.jacobian(q_dot_vector()))
+
+
+@cached_per_point()
+def velocity_map(point):
+    """S(q) (5x2) with q' = S(q) nu, wheel rates included.
+
+    Solves the three constraints together with the definitions of v and omega:
+    [Lambda; D] q' = [0; nu].  Its top three rows are the paper's (6) for point "A";
+    Lambda S = 0 by construction (asserted in the notebooks and tests).
+    """
+    system = sp.Matrix.vstack(sp.Matrix(constraint_matrix(point)),
+                              sp.Matrix(quasi_velocity_definitions(point)))
+    return solve_linear(system, sp.Matrix.vstack(sp.zeros(3, 2), sp.eye(2)))
+
+
+def base_velocity_map(point):
+    """S(q) (3x2) for [x', y', phi'] = S nu: the paper's forward kinematics (5), (6) for "A"."""
+    return velocity_map(point)[:3, :]
+
+
+def wheel_rate_map():
+    """T (2x2) with [theta_R', theta_L']^T = T nu (the paper's T in (10)); the same for A and C."""
+    return velocity_map("A")[3:, :]
+
+
+@cached_per_point("source", "target")
+def coordinate_change(source="C", target="A"):
+    """The coordinates of `target` expressed in those of `source`, and the Jacobian J.
+
+    Returns (q_target, J): q_target (5x1) is [x, y, phi, theta_R, theta_L] of the
+    `target` description written in the `source` coordinates, and J = d q_target / d q
+    (5x5), so that q_target' = J q'.  Consequently Lambda_source = Lambda_target J and
+    S_target = J S_source (shown in derivations/01).
+    """
+    pos = point_positions(source)[target]
+    q_target = sp.ImmutableMatrix([pos[0], pos[1], phi, theta_R, theta_L])
+    return q_target, sp.ImmutableMatrix(q_target.jacobian(q_vector()))
