@@ -24,9 +24,8 @@ import sympy as sp
 
 from . import kinematics as kin
 from .parameters import RobotParameters
-from .kinematics import t
-from .symbols import (I_a, I_m, I_w, m_a, m_w, omega, phi, substitutions, tau_L, tau_R, theta_L,
-                      theta_R, v)
+from .symbols import (I_a, I_m, I_w, m_a, m_w, omega, phi, substitutions, t, tau_L, tau_R,
+                      theta_L, theta_R, v)
 
 #: The auxiliary input of the torque law (11): the commanded [v', omega'].
 u1, u2 = sp.symbols("u1 u2")

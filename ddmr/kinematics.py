@@ -20,12 +20,10 @@ import inspect
 
 import sympy as sp
 
-from .symbols import L, R, d, omega, phi, theta_L, theta_R, v, x, y
+from .symbols import L, R, d, omega, phi, t, theta_L, theta_R, v, x, y
 
-#: The time the shared dynamicsymbols depend on.  Differentiate with respect to this:
-#: ddmr.symbols.t is declared real=True and so is a different Symbol from the t inside
-#: x(t), y(t), ... (x.diff(ddmr.symbols.t) == 0).
-t = x.args[0]
+if x.args != (t,):  # everything here differentiates with respect to t
+    raise ImportError("ddmr.symbols.t is not the time the dynamicsymbols depend on")
 
 POINTS = ("A", "C")
 

@@ -15,7 +15,7 @@ import sympy as sp
 from ddmr import TABLE_I, RobotParameters
 from ddmr import dynamics as dyn
 from ddmr import kinematics as kin
-from ddmr.symbols import PARAMETERS, omega, phi, substitutions, tau_L, tau_R, v
+from ddmr.symbols import PARAMETERS, omega, phi, substitutions, t, tau_L, tau_R, v
 
 POINTS = ("A", "C")
 OTHER = RobotParameters(m_a=7.0, m_w=1.3, I_a=0.25, I_m=0.02, I_w=0.015, L=0.21, d=0.11,
@@ -123,7 +123,7 @@ def test_lagrange_structure(point):
     qd = kin.q_dot_vector()
     assert eqs.M == eqs.M.T
     assert sp.expand(eqs.V * qd - eqs.h) == sp.zeros(5, 1)
-    N = eqs.M.diff(kin.t) - 2 * eqs.V  # skew-symmetric for the Christoffel choice of V
+    N = eqs.M.diff(t) - 2 * eqs.V  # skew-symmetric for the Christoffel choice of V
     assert sp.expand(N + N.T) == sp.zeros(5, 5)
     assert eqs.B == sp.Matrix([[0, 0], [0, 0], [0, 0], [1, 0], [0, 1]])
 

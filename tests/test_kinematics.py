@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from ddmr import kinematics as kin
-from ddmr.symbols import L, R, d, omega, phi, v
+from ddmr.symbols import L, R, d, omega, phi, t, v
 
 POINTS = ("A", "C")
 GEOMETRY = {L: 0.1, d: 0.04, R: 0.025}
@@ -82,7 +82,7 @@ def test_coordinate_change_transforms_lambda_and_S():
 def test_vectors():
     assert kin.q_vector().shape == (5, 1)
     assert kin.nu_vector() == sp.Matrix([v, omega])
-    assert kin.q_dot_vector()[2] == phi.diff(kin.t) != 0
+    assert kin.q_dot_vector()[2] == phi.diff(t) != 0
 
 
 @pytest.mark.parametrize("func", [kin.point_positions, kin.constraint_matrix, kin.velocity_map,
