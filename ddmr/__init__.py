@@ -1,7 +1,15 @@
 """ddmr: the model, controller and simulation of Mao and Dai's differential-drive robot.
 
-Every formula and number the notebooks use lives here once.
+Every formula and number the notebooks use lives here once:
+
+parameters  Table I (TABLE_I) and the RobotParameters dataclass
+symbols     the SymPy symbols shared by every derivation
+kinematics  positions, constraints Lambda (4), velocity maps S (6), about A or C
+dynamics    kinetic energy, Lagrange's equations (8)-(9), reduced model (10), torque law (11)
+control     error pose (14)-(15), backstepping law (16)-(29)
+plotting    one figure style, deterministic SVG/PNG saving
 """
+from . import control, dynamics, kinematics
 from .parameters import TABLE_I, RobotParameters
 
-__all__ = ["TABLE_I", "RobotParameters"]
+__all__ = ["TABLE_I", "RobotParameters", "control", "dynamics", "kinematics"]
