@@ -1,0 +1,238 @@
+"""ddmr.simulate: input validation, blow-up errors, the closed-loop identities, determinism."""
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from ddmr import TABLE_I
+from ddmr import control as ctl
+from ddmr.simulate import (PAPER_QUOTES, READINGS, SimulationError, XE_DOT, YE_DOT, PHIE_DOT,
+                           comparison_rows, finite_difference_law, key_numbers, paper_reference,
+                           round_significant, simulate, simulate_sampled, verdict)
+
+
+@pytest.fixture(scope="module")
+def main():
+    return simulate()
+
+
+@pytest.fixture(scope="module")
+def short():
+    return simulate(t_final=1.0)
+
+
+# --- validation ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("t_final", [0.0, -1.0, math.inf, math.nan, "10"])
+def test_bad_horizon(t_final):
+    with pytest.raises(ValueError, match="t_final"):
+        simulate(t_final=t_final)
+
+
+@pytest.mark.parametrize("argument, value", [
+    ("pose0", (0.0, math.nan, 0.0)), ("pose0", (0.0, 0.0)), ("pose0", (0.0, 0.0, math.inf)),
+    ("velocity0", (math.inf, 0.0)), ("velocity0", (1.0, 2.0, 3.0)), ("velocity0", None),
+    ("reference_pose0", (math.nan, 0.0, 0.0)),
+])
+def test_bad_initial_state(argument, value):
+    with pytest.raises(ValueError, match=argument):
+        simulate(t_final=0.1, **{argument: value})
+
+
+@pytest.mark.parametrize("reference", [
+    None, 2.0,                                    # not callable
+    lambda t: (2.0, 2.0, 0.0),                    # three values
+    lambda t: 2.0,                                # not a sequence
+    lambda t: (2.0, math.nan, 0.0, 1.0),          # not finite
+    lambda t: ("2", 2.0, 0.0, 1.0),               # not numbers
+])
+def test_bad_reference(reference):
+    with pytest.raises(ValueError, match="reference"):
+        simulate(t_final=0.1, reference=reference)
+
+
+@pytest.mark.parametrize("argument, value", [
+    ("plant_point", "B"), ("law", "typo"), ("error_pose", "rotated"), ("rtol", 0.0), ("atol", -1.0),
+    ("max_step", 0.0), ("params", {"k1": 5}), ("t_eval", [0.0, 2.0, 1.0]),
+])
+def test_bad_options(argument, value):
+    with pytest.raises(ValueError, match=argument):
+        simulate(t_final=1.0, **{argument: value})
+
+
+@pytest.mark.parametrize("argument, value", [("step", 0.0), ("step", 0.3), ("derivative", "forward")])
+def test_bad_sampled_options(argument, value):
+    with pytest.raises(ValueError, match=argument):
+        simulate_sampled(t_final=1.0, **{argument: value})
+
+
+# --- blow-up -----------------------------------------------------------------------------------
+
+def test_blow_up_names_time_and_state():
+    # A reference whose speed explodes at t = 1: the law commands ever larger accelerations,
+    # and the robot's speed v leaves every sensible range before the integrator gives up.
+    exploding = lambda t: (2.0 / (1.0 - t), 2.0, 2.0 / (1.0 - t) ** 2, 0.0)  # noqa: E731
+    with pytest.raises(SimulationError, match=r"t = 0\.9\d* s") as error:
+        simulate(reference=exploding, t_final=2.0)
+    message = str(error.value)
+    assert "state_limit" in message and "largest state v =" in message
+
+
+def test_reference_turning_non_finite_mid_run():
+    late_nan = lambda t: (2.0, 2.0 if t < 0.5 else math.nan, 0.0, 0.0)  # noqa: E731
+    with pytest.raises(SimulationError, match=r"at t = 0\.5.*reference returned"):
+        simulate(reference=late_nan, t_final=1.0)
+
+
+def test_sampled_reference_turning_non_finite():
+    late_nan = lambda t: (2.0, 2.0 if t < 0.5 else math.nan, 0.0, 0.0)  # noqa: E731
+    with pytest.raises(SimulationError, match=r"at t = 0\.5 s: .*(reference returned|phi_r = nan)"):
+        simulate_sampled(reference=late_nan, t_final=1.0, step=1e-2)
+
+
+def test_sampled_blow_up_names_time_and_state():
+    exploding = lambda t: (2.0 * math.exp(20 * t), 2.0, 40.0 * math.exp(20 * t), 0.0)  # noqa: E731
+    with pytest.raises(SimulationError, match=r"at t = \d.*largest state"):
+        simulate_sampled(reference=exploding, t_final=2.0, step=1e-2)
+
+
+# --- the closed loop ---------------------------------------------------------------------------
+
+def test_start_at_rest_matches_hand_evaluation(main):
+    """At t = 0: q_e = 0, nu = 0, so (27) gives u = ((k1 + k3) v_r, (k2 + k4) omega_r + omega_r'),
+    and (10) at rest gives tau_R + tau_L = R (m + 2 I_w / R^2) u1,
+    tau_R - tau_L = (R / L) (I_C + 2 I_w L^2 / R^2) u2 (evaluated here by hand, not by ddmr)."""
+    p = TABLE_I
+    v_r, omega_r, _, omega_r_dot = paper_reference(0.0)
+    u1, u2 = (p.k1 + p.k3) * v_r, (p.k2 + p.k4) * omega_r + omega_r_dot
+    assert (main.u1[0], main.u2[0]) == pytest.approx((u1, u2), rel=1e-12)
+    m = p.m_a + 2 * p.m_w
+    I_C = p.I_a + p.m_a * p.d**2 + 2 * p.m_w * p.L**2 + 2 * p.I_m
+    total = p.R * (m + 2 * p.I_w / p.R**2) * u1
+    difference = p.R / p.L * (I_C + 2 * p.I_w * p.L**2 / p.R**2) * u2
+    assert main.tau_R[0] == pytest.approx((total + difference) / 2, rel=1e-12)
+    assert main.tau_L[0] == pytest.approx((total - difference) / 2, rel=1e-12)
+
+
+def test_lyapunov_V2_never_increases(main):
+    """(28): V2' = -k1 x_e^2 - k2 sin^2 phi_e - k3 e4^2 - k4 e5^2 <= 0 along the corrected run."""
+    V2 = (main.x_e**2 + main.y_e**2) / 2 + 1 - np.cos(main.phi_e) + (main.e4**2 + main.e5**2) / 2
+    assert V2[0] == pytest.approx(4.0)
+    assert np.all(np.diff(V2) <= 1e-10)
+    # and V2' matches (28) (central differences on the 1 ms grid)
+    p = TABLE_I
+    rate = -p.k1 * main.x_e**2 - p.k2 * np.sin(main.phi_e)**2 - p.k3 * main.e4**2 - p.k4 * main.e5**2
+    numeric = np.gradient(V2, main.t, edge_order=2)
+    assert np.max(np.abs(numeric - rate)[5:-5]) < 1e-3 * np.max(np.abs(rate))
+
+
+def test_acceleration_equals_u(main):
+    """(12): the torque law (11) makes nu' = u."""
+    v_dot = np.gradient(main.v, main.t, edge_order=2)
+    omega_dot = np.gradient(main.omega, main.t, edge_order=2)
+    assert np.max(np.abs(v_dot - main.u1)[5:-5]) < 0.01
+    assert np.max(np.abs(omega_dot - main.u2)[5:-5]) < 0.01
+
+
+def test_unicycle_kinematics_and_reference(short):
+    """Point C plant: x' = v cos phi, y' = v sin phi; the reference integrates (v_r, omega_r)."""
+    x_dot = np.gradient(short.x, short.t, edge_order=2)
+    y_dot = np.gradient(short.y, short.t, edge_order=2)
+    assert np.max(np.abs(x_dot - short.v * np.cos(short.phi))[2:-2]) < 1e-4
+    assert np.max(np.abs(y_dot - short.v * np.sin(short.phi))[2:-2]) < 1e-4
+    assert short.phi_r[-1] == pytest.approx(2.0 + (1 - math.cos(1.0)), rel=1e-9)  # int of 2 + sin t
+    assert short.theta_R[-1] - short.theta_L[-1] == pytest.approx(
+        2 * TABLE_I.L / TABLE_I.R * short.phi[-1], rel=1e-9)
+
+
+def test_point_A_plant_moves_A(short):
+    a = simulate(t_final=1.0, plant_point="A")
+    x_dot = np.gradient(a.x, a.t, edge_order=2)
+    expected = a.v * np.cos(a.phi) - TABLE_I.d * a.omega * np.sin(a.phi)   # the paper's (6)
+    assert np.max(np.abs(x_dot - expected)[2:-2]) < 1e-4
+    assert np.max(np.abs(a.x - short.x)) > 1e-3
+
+
+def test_errors_converge(main):
+    assert max(abs(main.x_e[-1]), abs(main.y_e[-1]), abs(main.phi_e[-1])) < 1e-8
+
+
+def test_deterministic():
+    first, second = simulate(t_final=2.0), simulate(t_final=2.0)
+    for name in ("x", "y", "phi", "v", "omega", "tau_R", "tau_L", "x_e"):
+        assert np.array_equal(getattr(first, name), getattr(second, name))
+    assert key_numbers(first) == key_numbers(second)
+
+
+def test_arrays_are_read_only(short):
+    with pytest.raises(ValueError):
+        short.x[0] = 1.0
+
+
+# --- the finite-difference law ----------------------------------------------------------------
+
+@pytest.mark.parametrize("variant", ["corrected", "printed"])
+def test_finite_difference_law_gives_27_with_exact_rates(variant):
+    rates = ctl.error_dynamics("C")
+    law = finite_difference_law(variant)
+    exact = [sp.expand(u.xreplace({XE_DOT: rates[0], YE_DOT: rates[1], PHIE_DOT: rates[2]})) for u in law]
+    assert all(sp.expand(a - b) == 0 for a, b in zip(exact, ctl.acceleration_law(variant)))
+    assert all(u.has(s) for u, s in zip(law, (XE_DOT, YE_DOT)))   # it does use the measured rates
+
+
+def test_sampled_exact_approaches_continuous(main):
+    sampled = simulate_sampled(step=1e-3, derivative="exact", t_final=2.0)
+    on_grid = np.searchsorted(main.t, sampled.t)
+    assert np.allclose(main.t[on_grid], sampled.t)
+    assert np.max(np.abs(sampled.x_e - main.x_e[on_grid])) < 2e-3
+
+
+# --- key numbers and the table ------------------------------------------------------------------
+
+def test_key_numbers_have_the_issue_keys(main):
+    numbers = key_numbers(main)
+    for key in ("tau_R_0", "tau_L_0", "tau_R_0p1", "tau_L_0p1", "u1_0", "u2_0", "max_abs_x_e",
+                "max_abs_y_e", "max_abs_phi_e", "settle_time", "final_abs_x_e", "final_abs_y_e",
+                "final_abs_phi_e"):
+        assert set(numbers[key]) == {"value", "unit", "definition", "paper_value"}
+    assert numbers["max_abs_x_e"]["value"] >= np.max(np.abs(main.x_e))
+    assert numbers["max_abs_x_e"]["value"] == pytest.approx(np.max(np.abs(main.x_e)), rel=1e-5)
+    assert numbers["tau_L_0"]["paper_value"] == PAPER_QUOTES["tau_L_start"]["value"]
+    assert numbers["max_abs_y_e"]["paper_value"] == abs(PAPER_QUOTES["max_y_error"]["value"])
+    assert numbers["u1_0"]["paper_value"] is None
+
+
+def test_settle_time_is_the_last_exit(main):
+    t_settle = key_numbers(main)["settle_time"]["value"]
+    after = main.t > t_settle
+    before = (main.t < t_settle) & (main.t > t_settle - 0.01)
+    position = np.hypot(main.x_e, main.y_e)
+    assert np.all((position[after] < 0.02) & (np.abs(main.phi_e[after]) < 0.02))
+    assert np.any((position[before] >= 0.02) | (np.abs(main.phi_e[before]) >= 0.02))
+
+
+def test_verdict_rule():
+    assert verdict(1.04, 1.0)[0] == "reproduced"
+    assert verdict(1.5, 1.0)[0] == "partly"
+    assert verdict(-1.0, 1.0)[0] == "not reproduced"
+    assert verdict(0.0, 0.0)[0] == "reproduced"
+    assert verdict(1.0, 0.0)[0] == "not reproduced"
+    assert verdict(None, 2.0)[0] == "not reproduced"
+
+
+def test_comparison_rows_cover_every_quote():
+    fake = {"key": {q["key"]: q["value"] for q in PAPER_QUOTES.values()},
+            "views": {"robot frame, q_r - q": (-0.097, -0.278, 1.0)}}
+    rows = comparison_rows({"main": fake})
+    assert [r["quote"] for r in rows] == list(PAPER_QUOTES)
+    for r in rows:   # two quotes share settle_time: only the one the fake value equals is exact
+        assert (r["verdict"] == "reproduced") == (r["ours"] == r["paper"]), r["quote"]
+    assert sum(r["verdict"] == "reproduced" for r in rows) == len(rows) - 1
+    assert set(READINGS) >= {"main"}
+
+
+def test_round_significant():
+    assert round_significant(0.0997625, 4) == 0.09976
+    assert round_significant(4.7e-10, 6) == 0.0
+    assert round_significant([1.23456, None], 3) == [1.23, None]
