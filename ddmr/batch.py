@@ -1,0 +1,607 @@
+"""Many closed loops at once: classical RK4 at a fixed step over numpy arrays of runs (issue 7).
+
+The closed loop is the one of ddmr.simulate (the reduced dynamics (10) and the kinematics of
+ddmr, the torque law (11), the law (14), (20), (27) of ddmr.control, the unicycle reference),
+but every run of a batch is a column of one (10, n) state array, so one evaluation of the
+right-hand side advances all runs.  The functions are lambdified (numpy, cse=True) from the same
+symbolic objects as ddmr.simulate's, with the robot parameters and gains as arguments instead
+of substituted numbers, so that each run can have its own:
+
+  plant_params       the robot that is simulated (the reduced dynamics and its kinematics)
+  controller_params  what the controller believes (the torque law (11)) and its gains k1..k4
+  torque_limit       wheel torques saturated at +-limit (the actuators)
+  disturbance        a torque disturbance tau_d as in (7), acting on the wheels
+  pose0, velocity0, reference_pose0   initial conditions
+
+A torque disturbance in (7), M q'' + V q' + tau_d = B tau + Lambda^T lambda, enters the reduced
+model (10) as S^T tau_d.  Since S^T B (= B_nu) is invertible, every S^T tau_d equals B_nu
+tau_d,w for one pair of wheel torques tau_d,w = B_nu^-1 S^T tau_d, so the plant here sees
+tau - tau_d,w (extensions/04_disturbances.ipynb derives this).
+
+simulate_batch() integrates; BatchResult holds the runs; settling_time() applies ddmr.simulate's
+settling criterion to each run.  A run whose state becomes non-finite or exceeds state_limit is
+frozen and reported by index (BatchResult.diverged, .t_diverged); the others go on.
+
+Step: with the default STEP (2.5 ms) the main scenario agrees with ddmr.simulate's solve_ivp
+run (DOP853, rtol 1e-10) to about 3e-8 in the wheel angles and 1e-10 in the other states, well
+inside the 1e-6 of issue 7 (tests/test_batch.py and extensions/01_batch_simulator.ipynb).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import numbers
+from collections.abc import Mapping
+
+import numpy as np
+import sympy as sp
+
+from . import control as ctl
+from . import dynamics as dyn
+from . import kinematics as kin
+from . import point_a_control as pac
+from .parameters import TABLE_I, RobotParameters
+from .simulate import STATE_LIMIT, STATE_NAMES, check_reference, paper_reference, settle_margin
+from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, v, x, y
+
+#: The fields of RobotParameters, in the order the generated functions take them.
+FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
+#: Laws: the paper's (27) corrected or as printed (ddmr.control), or the point-A law
+#: (ddmr.point_a_control).
+LAWS = ("corrected", "printed", "point_A")
+ERROR_POSES = ("corrected", "printed")
+PLANT_POINTS = ("C", "A")
+#: Signals recorded besides the states: the controller's outputs (ddmr.control.CONTROL_LAW_OUTPUTS),
+#: the commanded torques (11) and the applied torques (after saturation, before the disturbance).
+SIGNAL_NAMES = ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd", "tau_R", "tau_L")
+RECORDABLE = STATE_NAMES + SIGNAL_NAMES
+
+#: Default method, integration step (s) and output grid step (s); see the module docstring.
+METHOD = "DOP853"
+STEP = 0.02
+OUTPUT_STEP = 0.02
+
+_ARGS = sp.symbols(ctl.CONTROL_LAW_ARGS)
+_NU_ARGS = sp.symbols("v omega tau_R tau_L")
+_REF_ARGS = sp.symbols("phi_r v_r omega_r")
+#: Names of the outputs of the first stage function (before the torques are applied).
+_STAGE_OUTPUTS = ("x_dot", "y_dot", "phi_dot", "theta_R_dot", "theta_L_dot") + \
+    ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd")
+
+
+def _to_plain(expr):
+    """Replace the dynamicsymbols of the state and the reference by plain symbols."""
+    functions = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
+                         _ARGS))
+    functions.update({ctl.v_r_dot: _ARGS[10], ctl.omega_r_dot: _ARGS[11]})
+    return sp.sympify(expr).xreplace(functions)
+
+
+@functools.lru_cache(maxsize=None)
+def law_expressions(law="corrected", error_pose="corrected"):
+    """The law's outputs [u1, u2, x_e, y_e, phi_e, e4, e5] (ddmr.control.CONTROL_LAW_OUTPUTS).
+
+    In the plain symbols ddmr.control.CONTROL_LAW_ARGS, the robot parameters and the gains:
+    ddmr.control.acceleration_law(law) with the error pose error_pose of (14), or
+    ddmr.point_a_control for law="point_A".  sin and cos of phi_e = phi_r - phi are expanded
+    into those of phi and phi_r (fewer trigonometric evaluations over the runs).
+    """
+    _choice("law", law, LAWS)
+    _choice("error_pose", error_pose, ERROR_POSES)
+    if law == "point_A":
+        if error_pose != "corrected":
+            raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
+        outputs = list(pac.symbolic_outputs())
+    else:
+        e4, e5 = ctl.velocity_errors()
+        pose = dict(zip((ctl.x_e, ctl.y_e, ctl.phi_e), ctl.error_pose(error_pose)))
+        outputs = [sp.expand_trig(sp.sympify(o).xreplace(pose))
+                   for o in (*ctl.acceleration_law(law), ctl.x_e, ctl.y_e, ctl.phi_e, e4, e5)]
+    return tuple(_to_plain(e) for e in outputs)
+
+
+#: Plain symbols for the auxiliary input u of the torque law (11).
+_U = sp.symbols("u1 u2")
+
+
+@functools.lru_cache(maxsize=None)
+def torque_expressions():
+    """[tau_R, tau_L] of the torque law (11) (ddmr.dynamics.torque_law()) in u1, u2, v, omega."""
+    return tuple(_to_plain(e) for e in dyn.torque_law())
+
+
+def controller_expressions(law="corrected", error_pose="corrected"):
+    """[u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd]: the law, then (11) with its u."""
+    outputs = law_expressions(law, error_pose)
+    u = dict(zip(_U, outputs[:2]))
+    return outputs + tuple(e.xreplace(u) for e in torque_expressions())
+
+
+@functools.lru_cache(maxsize=None)
+def kinematic_expressions(point="C"):
+    """[x', y', phi', theta_R', theta_L'] of the plant, from ddmr.kinematics.velocity_map(point).
+
+    In the plain symbols of CONTROL_LAW_ARGS and the robot parameters.
+    """
+    _choice("plant_point", point, PLANT_POINTS)
+    rates = sp.Matrix(kin.velocity_map(point)) * sp.Matrix(kin.nu_vector())
+    return tuple(_to_plain(r) for r in rates)
+
+
+@functools.lru_cache(maxsize=None)
+def dynamics_expressions():
+    """[v', omega'] from ddmr.dynamics.reduced_model() (the paper's (10); the same about A and C).
+
+    In the plain symbols v, omega, tau_R, tau_L and the robot parameters.
+    """
+    plain = dict(zip((v, omega, tau_R, tau_L), _NU_ARGS))
+    return tuple(sp.sympify(e).xreplace(plain) for e in dyn.reduced_model().nu_dot)
+
+
+@functools.lru_cache(maxsize=None)
+def reference_expressions():
+    """[x_r', y_r', phi_r']: the reference is a unicycle (ddmr.kinematics' map for point C)."""
+    rates = (sp.Matrix(kin.base_velocity_map("C")) * sp.Matrix(kin.nu_vector()))
+    return tuple(rates.xreplace(dict(zip((phi, v, omega), _REF_ARGS))))
+
+
+def _hoist(exprs, variables, prefix):
+    """Write each expression, a polynomial in `variables`, as sum(c_i * monomial_i).
+
+    Returns (expressions in fresh symbols c_i, the symbols, the c_i as functions of the
+    parameters).  The c_i are then evaluated once per batch, not at every stage, and each
+    monomial costs one array operation over the runs.
+    """
+    coefficients, rewritten = {}, []
+    for expr in exprs:
+        terms = []
+        for powers, coefficient in sp.Poly(sp.expand(expr), *variables).terms():
+            c = coefficients.setdefault(sp.factor(coefficient),
+                                        sp.Symbol(f"{prefix}{len(coefficients)}"))
+            terms.append(c * sp.Mul(*(g**p for g, p in zip(variables, powers))))
+        rewritten.append(sp.Add(*terms))
+    return rewritten, tuple(coefficients.values()), tuple(coefficients)
+
+
+@functools.lru_cache(maxsize=None)
+def _stage_functions(law, error_pose, point):
+    """The numeric functions of one stage of the integrator (lambdified, numpy, cse=True).
+
+    before(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r', omega_r', *controller
+           parameters and gains, *torque coefficients, *plant parameters) -> _STAGE_OUTPUTS
+           (the plant's kinematic rates, the law, the torques (11))
+    nu_dot(v, omega, tau_R, tau_L, *dynamics coefficients) -> (v', omega')
+    reference(phi_r, v_r, omega_r) -> (x_r', y_r', phi_r')
+    torque_coefficients(*parameters), dynamics_coefficients(*parameters): the coefficients
+           of (11) and (10), once per batch (for the controller's and the plant's parameters)
+    """
+    plant_symbols = tuple(sp.Symbol(f"plant_{s.name}", positive=True) for s in PARAMETERS)
+    to_plant = dict(zip(PARAMETERS, plant_symbols))
+    torques, tau_symbols, tau_coefficients = _hoist(torque_expressions(), (*_U, *_ARGS[3:5]), "c_tau")
+    law_outputs = law_expressions(law, error_pose)
+    u = dict(zip(_U, law_outputs[:2]))
+    exprs = [e.xreplace(to_plant) for e in kinematic_expressions(point)]
+    exprs += list(law_outputs) + [e.xreplace(u) for e in torques]
+    before = sp.lambdify(_ARGS + PARAMETERS + GAINS + tau_symbols + plant_symbols, exprs,
+                         modules="numpy", cse=True)
+    rates, nu_symbols, nu_coefficients = _hoist(dynamics_expressions(), _NU_ARGS, "c_nu")
+    nu_dot = sp.lambdify(_NU_ARGS + nu_symbols, rates, modules="numpy", cse=True)
+    reference = sp.lambdify(_REF_ARGS, reference_expressions(), modules="numpy", cse=True)
+    torque_coefficients = sp.lambdify(PARAMETERS, tau_coefficients, modules="numpy")
+    dynamics_coefficients = sp.lambdify(PARAMETERS, nu_coefficients, modules="numpy")
+    return before, nu_dot, reference, torque_coefficients, dynamics_coefficients
+
+
+def _rk4():
+    A = np.array([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1, 0]], dtype=float)
+    return A, np.array([1, 2, 2, 1]) / 6.0, np.array([0, 0.5, 0.5, 1.0]), 4
+
+
+def _dop853():
+    from scipy.integrate._ivp import dop853_coefficients as c  # scipy's Dormand-Prince 8 tableau
+    return c.A[:c.N_STAGES, :c.N_STAGES], c.B, c.C[:c.N_STAGES], 8
+
+
+#: Explicit Runge-Kutta tableaus (A, b, c, order) by name.  "DOP853": the 12-stage, 8th-order
+#: Dormand-Prince formula (the coefficients of scipy's DOP853, used here at a fixed step);
+#: "RK4": the classical 4-stage, 4th-order formula.
+METHODS = {"DOP853": _dop853, "RK4": _rk4}
+
+
+# --- input ------------------------------------------------------------------------------------
+
+def _choice(name, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def _column(name, value):
+    """A float, or a 1-D float array over runs (a length-1 array counts as a float)."""
+    if isinstance(value, bool):
+        raise ValueError(f"{name} must be a number or a 1-D array of numbers, got {value!r}")
+    if isinstance(value, numbers.Real):
+        return float(value)
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or a 1-D array of numbers, got {value!r}") from None
+    if array.ndim == 0:
+        return float(array)
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be a number or a 1-D array over runs, got shape {array.shape}")
+    if array.size == 0:
+        raise ValueError(f"{name} is empty: a batch needs at least one run")
+    return float(array[0]) if array.size == 1 else array
+
+
+def _check_values(name, value, positive=False, allow_inf=False, non_negative=False):
+    values = np.atleast_1d(value)
+    bad = np.isnan(values) if allow_inf else ~np.isfinite(values)
+    if positive:
+        bad |= ~(values > 0)
+    if non_negative:
+        bad |= ~(values >= 0)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        what = ("finite" if not allow_inf else "not NaN") + (" and > 0" if positive else "") + \
+            (" and >= 0" if non_negative else "")
+        where = f"[{i}]" if np.ndim(value) else ""
+        raise ValueError(f"{name}{where} must be {what}, got {float(values[i])!r}")
+
+
+def parameter_arrays(base=TABLE_I, **fields):
+    """{field: value} for simulate_batch: the fields of `base`, those given as arrays over runs.
+
+    parameter_arrays(TABLE_I, m_a=samples) is Table I with the base mass varied.  Unknown
+    field names raise ValueError.
+    """
+    if not isinstance(base, RobotParameters):
+        raise ValueError(f"base must be a RobotParameters, got {base!r}")
+    unknown = sorted(set(fields) - set(FIELDS))
+    if unknown:
+        raise ValueError(f"unknown parameter fields {unknown}; the fields are {FIELDS}")
+    return {name: fields.get(name, getattr(base, name)) for name in FIELDS}
+
+
+def _parameter_columns(name, params):
+    """{field: float or array} from a RobotParameters, a sequence of them, or a mapping."""
+    if isinstance(params, RobotParameters):
+        return {f: float(getattr(params, f)) for f in FIELDS}
+    if isinstance(params, Mapping):
+        missing, unknown = sorted(set(FIELDS) - set(params)), sorted(set(params) - set(FIELDS))
+        if missing or unknown:
+            raise ValueError(f"{name} must have exactly the fields {FIELDS}; missing {missing}, "
+                             f"unknown {unknown} (see parameter_arrays)")
+        columns = {f: _column(f"{name}[{f!r}]", params[f]) for f in FIELDS}
+    elif isinstance(params, (list, tuple)):
+        if not params:
+            raise ValueError(f"{name} is empty: a batch needs at least one run")
+        wrong = [i for i, p in enumerate(params) if not isinstance(p, RobotParameters)]
+        if wrong:
+            raise ValueError(f"{name}[{wrong[0]}] must be a RobotParameters, got {params[wrong[0]]!r}")
+        columns = {f: _column(f"{name}[{f!r}]", [getattr(p, f) for p in params]) for f in FIELDS}
+    else:
+        raise ValueError(f"{name} must be a RobotParameters, a list of them, or a mapping of "
+                         f"fields to arrays, got {params!r}")
+    for f, value in columns.items():
+        _check_values(f"{name}[{f!r}]", value, positive=f != "d", non_negative=f == "d")
+    return columns
+
+
+def _batch_size(named_columns, n_runs):
+    """The common number of runs of all array inputs; ValueError names mismatched ones."""
+    lengths = {label: np.size(value) for label, value in named_columns if np.ndim(value) == 1}
+    sizes = sorted(set(lengths.values()))
+    if n_runs is not None:
+        if isinstance(n_runs, bool) or not isinstance(n_runs, numbers.Integral) or n_runs < 1:
+            raise ValueError(f"n_runs must be an integer >= 1, got {n_runs!r}")
+        sizes = sorted(set(sizes) | {int(n_runs)})
+    if len(sizes) > 1:
+        first = {}  # one label per (input, length): "plant_params['m_a']: 3", not every field
+        for label, size in lengths.items():
+            first.setdefault((label.split("[")[0], size), label)
+        shown = ", ".join(f"{label}: {size}" for (_, size), label in first.items())
+        raise ValueError(f"array inputs must all have the same number of runs, got {shown}"
+                         + (f" and n_runs = {n_runs}" if n_runs is not None else ""))
+    return sizes[0] if sizes else 1
+
+
+def _vector(name, value, size):
+    try:
+        items = list(value)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of {size} numbers or arrays, got {value!r}") from None
+    if len(items) != size:
+        raise ValueError(f"{name} must have {size} entries, got {len(items)}")
+    columns = [_column(f"{name}[{i}]", item) for i, item in enumerate(items)]
+    for i, c in enumerate(columns):
+        _check_values(f"{name}[{i}]", c)
+    return columns
+
+
+def _disturbance_values(disturbance, t):
+    """disturbance(t) checked: two entries, each a number or a 1-D array, all finite."""
+    value = disturbance(t)
+    try:
+        pair = [np.asarray(component, dtype=float) for component in value]
+    except (TypeError, ValueError):
+        raise ValueError(f"disturbance must return (tau_dR, tau_dL), got {value!r} at t = {t}") from None
+    if len(pair) != 2 or any(c.ndim > 1 for c in pair):
+        raise ValueError(f"disturbance must return (tau_dR, tau_dL), each a number or a 1-D array "
+                         f"over runs, got {value!r} at t = {t}")
+    for name, c in zip(("tau_dR", "tau_dL"), pair):
+        _check_values(f"disturbance {name} at t = {t}", c)
+    return pair
+
+
+# --- result -------------------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class BatchResult:
+    """The runs of one simulate_batch call.
+
+    t                 output times (n_out,)
+    data              {name: array (n_runs, n_out)} for the recorded names (STATE_NAMES and
+                      SIGNAL_NAMES); NaN from the time a run diverged; also result[name]
+    final             {state name: array (n_runs,)} at t_final (the frozen state if diverged)
+    peak_abs_tau      largest |tau_R|, |tau_L| applied over every step (n_runs,)
+    peak_abs_tau_cmd  the same for the commanded torques (11), before saturation
+    diverged          bool (n_runs,): the state became non-finite or exceeded state_limit
+    t_diverged        time it was detected (NaN for runs that did not diverge)
+    settings          the arguments that made the batch (step, law, plant_point, ...)
+    """
+
+    t: np.ndarray
+    data: dict
+    final: dict
+    peak_abs_tau: np.ndarray
+    peak_abs_tau_cmd: np.ndarray
+    diverged: np.ndarray
+    t_diverged: np.ndarray
+    settings: dict
+
+    @property
+    def n_runs(self):
+        return int(self.diverged.size)
+
+    def __getitem__(self, name):
+        if name not in self.data:
+            raise KeyError(f"{name!r} was not recorded; recorded: {tuple(self.data)}")
+        return self.data[name]
+
+    def position_error(self):
+        """sqrt(x_e^2 + y_e^2) (n_runs, n_out): the distance of the tracked point from p_r."""
+        return np.hypot(self["x_e"], self["y_e"])
+
+
+def settling_time(result):
+    """Per run, the time after which ddmr.simulate's settling criterion holds to the end.
+
+    The criterion of key_numbers: sqrt(x_e^2 + y_e^2) < SETTLE_POSITION and |phi_e| <
+    SETTLE_HEADING.  The crossing after the last output time outside the band is located by
+    linear interpolation of the margin (resolution: the output step).  0.0 if a run never leaves
+    the band; NaN if it ends outside it or diverged.
+    """
+    margin = settle_margin({n: result[n] for n in ("x_e", "y_e", "phi_e")})
+    outside = margin >= 0
+    n_out = margin.shape[1]
+    last = np.where(outside.any(axis=1), n_out - 1 - np.argmax(outside[:, ::-1], axis=1), -1)
+    times = np.zeros(margin.shape[0])
+    inside_throughout = last < 0
+    unsettled = (last == n_out - 1) | ~np.isfinite(margin).all(axis=1)
+    j = np.clip(last, 0, n_out - 2)
+    rows = np.arange(margin.shape[0])
+    a, b = result.t[j], result.t[j + 1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cross = a + (b - a) * margin[rows, j] / (margin[rows, j] - margin[rows, j + 1])
+    times = np.where(inside_throughout, 0.0, cross)
+    return np.where(unsettled, np.nan, times)
+
+
+# --- the integrator -------------------------------------------------------------------------------
+
+def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=paper_reference,
+                   t_final=10.0, step=STEP, output_step=OUTPUT_STEP, method=METHOD,
+                   pose0=(0.0, 0.0, 0.0), velocity0=(0.0, 0.0), reference_pose0=(0.0, 0.0, 0.0),
+                   plant_point="C", law="corrected", error_pose="corrected", torque_limit=None,
+                   disturbance=None, n_runs=None, record=RECORDABLE, state_limit=STATE_LIMIT):
+    """Integrate many closed loops from t = 0 to t_final with an explicit Runge-Kutta method at a fixed step.
+
+    plant_params       the simulated robots: a RobotParameters (the same for every run), a list
+                       of them, or a mapping {field: number or array over runs} with every
+                       field of RobotParameters (see parameter_arrays)
+    controller_params  what the controller uses: the torque law (11) and the gains k1..k4;
+                       same forms; default the plant's (a perfect model)
+    reference          callable t -> (v_r, omega_r, v_r', omega_r'), shared by all runs
+    step, output_step  integration step and output grid step (s); both are shortened so that
+                       t_final is a whole number of output steps and an output step a whole
+                       number of integration steps
+    method             a key of METHODS ("DOP853", the default, or "RK4")
+    pose0, velocity0, reference_pose0  (x, y, phi), (v, omega), (x_r, y_r, phi_r) at t = 0,
+                       each entry a number or an array over runs
+    plant_point        "C" or "A", the point the plant's (x, y) is (as ddmr.simulate)
+    law                "corrected" or "printed" (27), or "point_A" (ddmr.point_a_control)
+    error_pose         "corrected" or "printed" (14)
+    torque_limit       None, or a number or array over runs > 0 (inf allowed): applied torques
+                       are clipped to [-limit, limit]
+    disturbance        None, or callable t -> (tau_dR, tau_dL), numbers or arrays over runs:
+                       the plant gets tau - tau_d (a disturbance of (7) on the wheels)
+    n_runs             the number of runs, needed only when no other input is an array
+    record             which of RECORDABLE to keep on the output grid (memory: n_runs x n_out
+                       floats each)
+    state_limit        a run whose state becomes non-finite or exceeds this magnitude is frozen
+                       and flagged in BatchResult.diverged; the others continue
+
+    Wheel angles start at 0.  Bad input (unknown names, non-finite or non-positive parameters,
+    arrays of different numbers of runs, an empty batch) raises ValueError naming it.
+    """
+    plant = _parameter_columns("plant_params", plant_params)
+    controller = plant if controller_params is None else _parameter_columns("controller_params",
+                                                                           controller_params)
+    _choice("plant_point", plant_point, PLANT_POINTS)
+    _choice("law", law, LAWS)
+    _choice("error_pose", error_pose, ERROR_POSES)
+    _choice("method", method, tuple(METHODS))
+    if law == "point_A":
+        _check_values("controller_params['d'] (the point-A law needs d > 0)", controller["d"],
+                      positive=True)
+        if error_pose != "corrected":
+            raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
+    check_reference(reference)
+    for name, value in (("t_final", t_final), ("step", step), ("output_step", output_step),
+                        ("state_limit", state_limit)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) \
+                or not value > 0:
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    pose = _vector("pose0", pose0, 3)
+    velocity = _vector("velocity0", velocity0, 2)
+    ref_pose = _vector("reference_pose0", reference_pose0, 3)
+    limit = None
+    if torque_limit is not None:
+        limit = _column("torque_limit", torque_limit)
+        _check_values("torque_limit", limit, positive=True, allow_inf=True)
+        if np.all(np.isinf(limit)):
+            limit = None
+    if isinstance(record, str):
+        record = (record,)
+    record = tuple(record)
+    unknown = [r for r in record if r not in RECORDABLE]
+    if unknown:
+        raise ValueError(f"record must name items of {RECORDABLE}, got {unknown}")
+
+    named = ([(f"plant_params[{f!r}]", c) for f, c in plant.items()]
+             + [(f"controller_params[{f!r}]", c) for f, c in controller.items()]
+             + [(f"pose0[{i}]", c) for i, c in enumerate(pose)]
+             + [(f"velocity0[{i}]", c) for i, c in enumerate(velocity)]
+             + [(f"reference_pose0[{i}]", c) for i, c in enumerate(ref_pose)]
+             + ([("torque_limit", limit)] if limit is not None else []))
+    if disturbance is not None:
+        if not callable(disturbance):
+            raise ValueError(f"disturbance must be None or callable t -> (tau_dR, tau_dL), "
+                             f"got {disturbance!r}")
+        named += [(f"disturbance(0)[{i}]", _column(f"disturbance(0)[{i}]", c))
+                  for i, c in enumerate(_disturbance_values(disturbance, 0.0))]
+    n = _batch_size(named, n_runs)
+
+    # the grid: n_out output steps of k integration steps each
+    t_final = float(t_final)
+    n_out = max(1, math.ceil(t_final / output_step - 1e-9))
+    k = max(1, math.ceil(t_final / n_out / step - 1e-9))
+    n_steps = n_out * k
+    h = t_final / n_steps
+    t_out = np.linspace(0.0, t_final, n_out + 1)
+    A, b, c_nodes, _ = METHODS[method]()
+    n_stages = len(b)
+
+    before, nu_dot, ref_rates, torque_coefficients, dynamics_coefficients = \
+        _stage_functions(law, error_pose, plant_point)
+    controller_physical = [controller[f] for f in FIELDS[:len(PARAMETERS)]]
+    plant_physical = [plant[f] for f in FIELDS[:len(PARAMETERS)]]
+    args = ([controller[f] for f in FIELDS] + list(torque_coefficients(*controller_physical))
+            + plant_physical)
+    plant_args = list(dynamics_coefficients(*plant_physical))
+
+    # The robot's state (7, n): x, y, phi, v, omega, theta_R, theta_L.  The reference pose (3, m)
+    # is one column when every run starts it at the same pose (then it costs nothing per run).
+    m = n if any(np.ndim(c) for c in ref_pose) else 1
+    robot = np.empty((7, n))
+    for i, c in enumerate((*pose, *velocity, 0.0, 0.0)):
+        robot[i] = c
+    ref = np.empty((3, m))
+    for i, c in enumerate(ref_pose):
+        ref[i] = c
+
+    def rhs(t, robot, ref, d_robot, d_ref):
+        """Write the rates at (t, robot, ref) into d_robot (7, n), d_ref (3, m); return the
+        stage outputs and the applied torques."""
+        xx, yy, ph, vv, om = robot[:5]
+        x_r_, y_r_, phi_r_ = ref
+        v_r, om_r, v_r_dot, om_r_dot = reference(t)
+        out = before(xx, yy, ph, vv, om, x_r_, y_r_, phi_r_, v_r, om_r, v_r_dot, om_r_dot, *args)
+        tau_R_, tau_L_ = out[12], out[13]
+        if limit is not None:
+            tau_R_, tau_L_ = np.clip(tau_R_, -limit, limit), np.clip(tau_L_, -limit, limit)
+        plant_R, plant_L = tau_R_, tau_L_
+        if disturbance is not None:
+            d_R, d_L = disturbance(t)
+            plant_R, plant_L = tau_R_ - d_R, tau_L_ - d_L
+        v_dot, om_dot = nu_dot(vv, om, plant_R, plant_L, *plant_args)
+        for i, row in enumerate((out[0], out[1], out[2], v_dot, om_dot, out[3], out[4])):
+            d_robot[i] = row
+        for i, row in enumerate(ref_rates(phi_r_, v_r, om_r)):
+            d_ref[i] = row
+        return out, tau_R_, tau_L_
+
+    data = {name: np.full((n, n_out + 1), np.nan) for name in record}
+    robot_index = {name: i for i, name in enumerate(STATE_NAMES[:7])}
+    ref_index = {name: i for i, name in enumerate(STATE_NAMES[7:])}
+    out_index = {name: i for i, name in enumerate(_STAGE_OUTPUTS)}
+    peak, peak_cmd = np.zeros(n), np.zeros(n)
+    alive = np.ones(n, dtype=bool)
+    t_diverged = np.full(n, np.nan)
+
+    def keep(j, robot, ref, out, tau_R_, tau_L_):
+        nonlocal peak, peak_cmd
+        peak = np.fmax(peak, np.fmax(np.abs(tau_R_), np.abs(tau_L_)))
+        peak_cmd = np.fmax(peak_cmd, np.fmax(np.abs(out[12]), np.abs(out[13])))
+        if j is None:
+            return
+        for name, array in data.items():
+            if name in robot_index:
+                array[:, j] = robot[robot_index[name]]
+            elif name in ref_index:
+                array[:, j] = ref[ref_index[name]]
+            elif name == "tau_R":
+                array[:, j] = tau_R_
+            elif name == "tau_L":
+                array[:, j] = tau_L_
+            else:
+                array[:, j] = out[out_index[name]]
+
+    K_robot = np.empty((n_stages, 7, n))
+    K_ref = np.empty((n_stages, 3, m))
+    flat_robot, flat_ref = K_robot.reshape(n_stages, -1), K_ref.reshape(n_stages, -1)  # views
+    hA, hb = h * A, h * b
+    with np.errstate(all="ignore"):  # diverging runs are detected below, not warned about
+        for i in range(n_steps):
+            t = i * h
+            for j in range(n_stages):
+                if j == 0:
+                    stage_robot, stage_ref = robot, ref
+                else:
+                    stage_robot = robot + (hA[j, :j] @ flat_robot[:j]).reshape(7, n)
+                    stage_ref = ref + (hA[j, :j] @ flat_ref[:j]).reshape(3, m)
+                out, tau_R_, tau_L_ = rhs(t + c_nodes[j] * h, stage_robot, stage_ref, K_robot[j],
+                                          K_ref[j])
+                if j == 0:  # the signals at (t, state): recorded, and the peak torques
+                    keep(i // k if i % k == 0 else None, robot, ref, out, tau_R_, tau_L_)
+            new_robot = robot + (hb @ flat_robot).reshape(7, n)
+            ref = ref + (hb @ flat_ref).reshape(3, m)
+            ok = np.abs(new_robot).max(axis=0) <= state_limit  # False for NaN too
+            if m == n:
+                ok &= np.abs(ref).max(axis=0) <= state_limit
+            if not ok.all():
+                t_diverged[alive & ~ok] = t + h
+                alive &= ok
+                new_robot[:, ~alive] = robot[:, ~alive]  # frozen at the last good state
+            robot = new_robot
+        out, tau_R_, tau_L_ = rhs(t_final, robot, ref, np.empty((7, n)), np.empty((3, m)))
+        keep(n_out, robot, ref, out, tau_R_, tau_L_)
+    diverged = ~alive
+    if diverged.any():
+        late = t_out[None, :] >= t_diverged[diverged][:, None]
+        for array in data.values():
+            block = array[diverged]
+            block[late] = np.nan
+            array[diverged] = block
+    for array in data.values():
+        array.flags.writeable = False
+    final = {name: np.broadcast_to(row, (n,)).copy()
+             for name, row in zip(STATE_NAMES, list(robot) + list(ref))}
+    settings = dict(plant_point=plant_point, law=law, error_pose=error_pose, method=method,
+                    t_final=t_final, step=h, output_step=t_final / n_out, n_runs=n,
+                    state_limit=float(state_limit), torque_limit=limit,
+                    disturbance=disturbance is not None)
+    return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=peak, peak_abs_tau_cmd=peak_cmd,
+                       diverged=diverged, t_diverged=t_diverged, settings=settings)

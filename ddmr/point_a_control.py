@@ -1,0 +1,204 @@
+"""A tracking controller for the centre of mass A itself (issue 7, item 6).
+
+The paper's law (14)-(29) is derived with the unicycle error dynamics (15), which hold for the
+axle midpoint C and not for its own point A (erratum E23); on the point-A plant it leaves a
+tracking error of A.  Here A's position is made to track the reference position exactly, by
+input-output linearisation of A and one backstepping step to the acceleration u = nu':
+
+  A's kinematics     p_A' = J(phi) nu, J the first two rows of S (6); det J = d, so J is
+                     invertible whenever d > 0 (Table I: d = 0.04 m)
+  position error     eps = p_r - p_A (inertial frame), p_r = (x_r, y_r)
+  virtual control    nu_d = J^-1 (p_r' + k1 eps)                 ->  eps' = -k1 eps + J e
+  velocity error     e = [e4, e5] = nu_d - nu
+  Lyapunov function  V = |eps|^2 / 2 + |e|^2 / 2
+  acceleration law   u = nu_d' + J^T eps + diag(k3, k4) e         ->  V' = -k1 |eps|^2 - k3 e4^2 - k4 e5^2
+  torques            the torque law (11) of ddmr.dynamics, tau = B_bar^-1 (M_bar u + V_bar nu)
+
+V' is negative definite in (eps, e), so A's position error decays exponentially (no
+Barbalat argument needed, unlike E33).  The heading is not controlled: it is the internal
+dynamics.  On eps = e = 0, psi = phi_r - phi obeys psi' = omega_r - (v_r / d) sin(psi)
+(zero_dynamics()), stable about sin(psi) = d omega_r / v_r when v_r > 0 and
+|d omega_r / v_r| < 1: the heading settles a little behind the path's (about 0.04 rad in the
+paper's scenario), so A's path, not C's, coincides with the reference.  Driving backwards
+(v_r < 0) the same equilibrium is unstable.
+
+Only the virtual control nu_d and the target closed loop are design choices (typed once here);
+J comes from ddmr.kinematics, and nu_d' is obtained by differentiation.  The gains are the
+paper's: k1 on the position error, k3, k4 on the velocity errors (k2 has no role: the heading is
+not a controlled output).  derivations-style checks are in extensions/06_point_A_controller.ipynb.
+"""
+from __future__ import annotations
+
+import functools
+
+import sympy as sp
+
+from . import control as ctl
+from . import kinematics as kin
+from .parameters import RobotParameters
+from .symbols import k1, k3, k4, omega, phi, substitutions, v, x, y
+
+#: The time inside the dynamicsymbols.
+t = kin.t
+
+#: The heading offset psi = phi_r - phi, the variable of the internal dynamics.
+psi = sp.symbols("psi")
+
+BACKENDS = ("math", "numpy")
+
+
+def jacobian():
+    """J(phi) (2x2) with p_A' = J nu: the first two rows of the paper's S (6) for point A."""
+    return sp.ImmutableMatrix(kin.base_velocity_map("A")[:2, :])
+
+
+def reference_position():
+    """p_r = [x_r, y_r]^T, the reference position A is to follow."""
+    return sp.ImmutableMatrix([ctl.x_r, ctl.y_r])
+
+
+def reference_velocity():
+    """p_r' (2x1): the reference moves as a unicycle, p_r' = v_r (cos phi_r, sin phi_r).
+
+    Taken from ddmr.kinematics' map for the unicycle point C with (phi, v, omega) replaced by
+    the reference's (phi_r, v_r, omega_r).
+    """
+    S_C = kin.base_velocity_map("C")[:2, :].xreplace({phi: ctl.phi_r})
+    return sp.ImmutableMatrix(S_C * sp.Matrix([ctl.v_r, ctl.omega_r]))
+
+
+def position_error():
+    """eps = p_r - p_A (2x1), in the inertial frame."""
+    return sp.ImmutableMatrix(reference_position() - sp.Matrix([x, y]))
+
+
+@functools.lru_cache(maxsize=None)
+def virtual_control():
+    """nu_d = [v_d, omega_d]^T = J^-1 (p_r' + k1 eps) (2x1), the design choice of step 1.
+
+    With nu = nu_d, eps' = p_r' - J nu_d = -k1 eps.
+    """
+    J = sp.Matrix(jacobian())
+    det = sp.trigsimp(J.det())  # = d: J is invertible exactly when d != 0
+    target = sp.Matrix(reference_velocity()) + k1 * sp.Matrix(position_error())
+    # adj(J) / det rather than J.inv(): no trigsimp, which would divide by cos(phi)
+    return sp.ImmutableMatrix((J.adjugate() * target / det).applyfunc(sp.expand))
+
+
+_S, _C = sp.symbols("S C")
+
+
+def reduce_heading(expr):
+    """expr with sin(phi)^2 = 1 - cos(phi)^2 applied until sin(phi) appears at most linearly.
+
+    The remainder of expr, as a polynomial in sin(phi), on division by sin^2 + cos^2 - 1: a
+    canonical form for polynomials in sin(phi) and cos(phi) (zero exactly when expr is zero).
+    """
+    plain = sp.expand(sp.sympify(expr).xreplace({sp.sin(phi): _S, sp.cos(phi): _C}))
+    remainder = sp.rem(plain, _S**2 + _C**2 - 1, _S)
+    return sp.expand(remainder).xreplace({_S: sp.sin(phi), _C: sp.cos(phi)})
+
+
+def velocity_errors():
+    """e = [e4, e5]^T = nu_d - nu (2x1)."""
+    return sp.ImmutableMatrix(virtual_control() - kin.nu_vector())
+
+
+def lyapunov():
+    """V = |eps|^2 / 2 + |e|^2 / 2."""
+    eps, e = position_error(), velocity_errors()
+    return (eps.dot(eps) + e.dot(e)) / 2
+
+
+def rates():
+    """{derivative: rate} along the motion: A's kinematics (6), the reference's, nu' = u.
+
+    x', y', phi' of A from ddmr.kinematics (point "A"); x_r', y_r', phi_r' of the unicycle
+    reference; v', omega' written u1, u2 (the closed loop nu' = u of (12)); v_r', omega_r'
+    written as ddmr.control's v_r_dot, omega_r_dot.
+    """
+    robot = kin.base_velocity_map("A") * kin.nu_vector()
+    ref = reference_velocity()
+    return {x.diff(t): robot[0], y.diff(t): robot[1], phi.diff(t): robot[2],
+            ctl.x_r.diff(t): ref[0], ctl.y_r.diff(t): ref[1], ctl.phi_r.diff(t): ctl.omega_r,
+            v.diff(t): ctl.u1, omega.diff(t): ctl.u2,
+            ctl.v_r.diff(t): ctl.v_r_dot, ctl.omega_r.diff(t): ctl.omega_r_dot}
+
+
+def time_derivative(expr):
+    """d/dt of an expression in the state, the reference and their velocities, along rates()."""
+    derivative = sp.sympify(expr).diff(t).xreplace(rates())
+    if derivative.has(sp.Derivative):
+        raise ValueError(f"expr must be a function of the state and the reference only, got {expr!r}")
+    return sp.expand(derivative)
+
+
+@functools.lru_cache(maxsize=None)
+def acceleration_law():
+    """(u1, u2): u = nu_d' + J^T eps + diag(k3, k4) e, the design choice of step 2.
+
+    It makes e' = nu_d' - u = -J^T eps - diag(k3, k4) e, which cancels the cross term
+    eps^T J e of V' and leaves V' = -k1 |eps|^2 - k3 e4^2 - k4 e5^2.  nu_d' is taken along
+    rates(); it contains v, omega and the reference's v_r', omega_r', but no derivative of
+    the robot's own velocity.
+    """
+    nu_d_dot = virtual_control().applyfunc(time_derivative)
+    if nu_d_dot.has(ctl.u1) or nu_d_dot.has(ctl.u2):
+        raise RuntimeError("nu_d' must not depend on the robot's acceleration")
+    law = (sp.Matrix(nu_d_dot) + jacobian().T * sp.Matrix(position_error())
+           + sp.diag(k3, k4) * sp.Matrix(velocity_errors()))
+    return tuple(reduce_heading(u) for u in law)
+
+
+@functools.lru_cache(maxsize=None)
+def zero_dynamics():
+    """psi' on eps = 0, e = 0, with psi = phi_r - phi: the heading's internal dynamics.
+
+    On that manifold nu = nu_d with eps = 0, so omega = omega_d(eps = 0) and
+    psi' = omega_r - omega_d.  Returned in psi, v_r, omega_r and d.
+    """
+    on_path = {x: ctl.x_r, y: ctl.y_r}
+    omega_d = virtual_control()[1].xreplace(on_path)
+    expr = (ctl.omega_r - omega_d).xreplace({ctl.phi_r: phi + psi})
+    return sp.trigsimp(sp.expand(sp.expand_trig(expr)))
+
+
+# --- the numeric law --------------------------------------------------------------------------
+
+def symbolic_outputs():
+    """[u1, u2, x_e, y_e, phi_e, e4, e5] as symbolic expressions (ddmr.control's outputs' order).
+
+    x_e, y_e, phi_e are the error pose (14) of A (robot frame), for comparison with the paper's
+    law; e4, e5 are this law's velocity errors nu_d - nu.
+    """
+    e4, e5 = velocity_errors()
+    return [*acceleration_law(), *ctl.error_pose("corrected"), e4, e5]
+
+
+@functools.lru_cache(maxsize=None)
+def _numeric_law(params, backend):
+    plain = sp.symbols(ctl.CONTROL_LAW_ARGS)
+    functions = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
+                         plain))
+    functions.update({ctl.v_r_dot: plain[10], ctl.omega_r_dot: plain[11]})
+    values = substitutions(params)
+    exprs = [sp.sympify(out).xreplace(values).xreplace(functions) for out in symbolic_outputs()]
+    return sp.lambdify(plain, exprs, modules=backend, cse=True)
+
+
+def control_law(params, backend="math"):
+    """A fast numeric version of the point-A law, with the interface of ddmr.control.control_law.
+
+    Returns f(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot)
+    -> [u1, u2, x_e, y_e, phi_e, e4, e5], (x, y) the position of A; generated by
+    sympy.lambdify (cse=True) with d and the gains k1, k3, k4 of `params` (a RobotParameters,
+    d > 0).  backend="math": scalars; "numpy": arrays.
+    """
+    if not isinstance(params, RobotParameters):
+        raise ValueError(f"params must be a RobotParameters, got {params!r}")
+    if not params.d > 0:
+        raise ValueError(f"params.d must be > 0 for the point-A law (J is singular at d = 0), "
+                         f"got {params.d!r}")
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    return _numeric_law(params, backend)

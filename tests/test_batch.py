@@ -1,0 +1,178 @@
+"""ddmr.batch: agreement with the solve_ivp path, independence of runs, mismatch, limits,
+disturbances, divergence reported by index, and bad input.
+
+The expected trajectories come from ddmr.simulate (solve_ivp) or from a scalar closed loop
+written here with scipy and the modules the batch builds on (ddmr.control, ddmr.dynamics), never
+from ddmr.batch itself.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from ddmr import TABLE_I, batch, control, dynamics, simulate
+from ddmr.simulate import STATE_NAMES, paper_reference
+
+MISMATCHED = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02)
+
+
+@pytest.fixture(scope="module")
+def main_runs():
+    """The main scenario by the batch (its default method and step) and by solve_ivp."""
+    run = batch.simulate_batch(TABLE_I, output_step=0.01)
+    return run, simulate.simulate(t_eval=run.t)
+
+
+def test_main_scenario_agrees_with_solve_ivp_to_1e_6_in_every_state(main_runs):
+    run, reference = main_runs
+    for name in STATE_NAMES:
+        assert np.max(np.abs(run[name][0] - getattr(reference, name))) < 1e-6, name
+    for name in ("u1", "u2", "tau_R", "tau_L", "x_e", "y_e", "phi_e", "e4", "e5"):
+        np.testing.assert_allclose(run[name][0], getattr(reference, name), rtol=0, atol=1e-5)
+
+
+def test_point_A_plant_agrees_with_solve_ivp():
+    run = batch.simulate_batch(TABLE_I, plant_point="A", t_final=4.0)
+    reference = simulate.simulate(plant_point="A", t_final=4.0, t_eval=run.t)
+    for name in STATE_NAMES:
+        assert np.max(np.abs(run[name][0] - getattr(reference, name))) < 1e-6, name
+
+
+def test_rk4_agrees_too_and_the_methods_agree_with_each_other():
+    rk4 = batch.simulate_batch(TABLE_I, method="RK4", step=2.5e-3, t_final=1.0)
+    dop = batch.simulate_batch(TABLE_I, t_final=1.0)
+    for name in STATE_NAMES:
+        assert np.max(np.abs(rk4[name] - dop[name])) < 1e-6, name
+
+
+def scalar_closed_loop(plant, controller, t_final, torque_limit=math.inf, disturbance=(0.0, 0.0),
+                       point="C"):
+    """One run written out with scipy: the plant's reduced dynamics, the controller's law and (11)."""
+    law = control.control_law(controller)
+    torques = dynamics.numeric_model(controller).torques
+    nu_dot = dynamics.numeric_model(plant).nu_dot
+    d = plant.d if point == "A" else 0.0
+
+    def rhs(t, s):
+        x, y, ph, v, w, _, _, xr, yr, pr = s
+        vr, wr, vrd, wrd = paper_reference(t)
+        u1, u2 = law(x, y, ph, v, w, xr, yr, pr, vr, wr, vrd, wrd)[:2]
+        tR, tL = (min(max(tau, -torque_limit), torque_limit) for tau in torques(v, w, u1, u2))
+        vd, wd = nu_dot(v, w, tR - disturbance[0], tL - disturbance[1])
+        return [v * math.cos(ph) - d * w * math.sin(ph), v * math.sin(ph) + d * w * math.cos(ph), w,
+                vd, wd, (v + plant.L * w) / plant.R, (v - plant.L * w) / plant.R,
+                vr * math.cos(pr), vr * math.sin(pr), wr]
+
+    times = np.linspace(0.0, t_final, 26)
+    sol = solve_ivp(rhs, (0, t_final), np.zeros(10), method="DOP853", rtol=1e-11, atol=1e-12,
+                    t_eval=times)
+    return times, sol.y
+
+
+def test_each_run_has_its_own_plant_controller_limit_and_disturbance():
+    # four runs at once; each checked against its own scalar loop
+    plants = [TABLE_I, MISMATCHED, TABLE_I, MISMATCHED]
+    controllers = [TABLE_I, TABLE_I, dataclasses.replace(TABLE_I, k1=2.0, k3=4.0), MISMATCHED]
+    limits = [np.inf, np.inf, 1.5, np.inf]
+    dist = (np.array([0.0, 0.05, 0.0, -0.02]), np.array([0.0, -0.03, 0.0, 0.01]))
+    run = batch.simulate_batch(plants, controllers, t_final=1.0, output_step=0.04, step=0.002,
+                               torque_limit=limits, disturbance=lambda t: dist)
+    for i in range(4):
+        times, states = scalar_closed_loop(plants[i], controllers[i], 1.0, limits[i],
+                                           (dist[0][i], dist[1][i]))
+        np.testing.assert_allclose(run.t, times)
+        tolerance = 1e-4 if np.isfinite(limits[i]) else 1e-7  # the clipped run is not smooth
+        for j, name in enumerate(STATE_NAMES):
+            assert np.max(np.abs(run[name][i] - states[j])) < tolerance, (i, name)
+    assert run.peak_abs_tau[2] == pytest.approx(1.5)
+    assert run.peak_abs_tau_cmd[2] > 1.5
+
+
+def test_parameter_arrays_equal_a_list_of_parameters():
+    masses = np.array([8.0, 10.0, 12.5])
+    mapping = batch.parameter_arrays(TABLE_I, m_a=masses)
+    listed = [dataclasses.replace(TABLE_I, m_a=m) for m in masses]
+    a = batch.simulate_batch(mapping, TABLE_I, t_final=1.0)
+    b = batch.simulate_batch(listed, TABLE_I, t_final=1.0)
+    for name in STATE_NAMES:
+        np.testing.assert_array_equal(a[name], b[name])
+
+
+def test_runs_do_not_depend_on_the_other_runs_of_the_batch():
+    one = batch.simulate_batch(MISMATCHED, TABLE_I, t_final=2.0)
+    many = batch.simulate_batch([TABLE_I, MISMATCHED, TABLE_I], TABLE_I, t_final=2.0)
+    for name in STATE_NAMES:
+        np.testing.assert_allclose(many[name][1], one[name][0], rtol=1e-13, atol=1e-13)
+
+
+def test_a_diverging_run_is_reported_by_index_and_the_others_go_on():
+    wild = dataclasses.replace(TABLE_I, k3=5e3, k4=5e3)  # far beyond the step's stability limit
+    run = batch.simulate_batch([TABLE_I, wild, MISMATCHED], t_final=2.0)  # perfect models
+    assert run.diverged.tolist() == [False, True, False]
+    assert np.isnan(run.t_diverged[[0, 2]]).all() and 0 < run.t_diverged[1] <= 2.0
+    late = run.t >= run.t_diverged[1]
+    assert np.isnan(run["x"][1][late]).all() and np.isfinite(run["x"][1][~late]).all()
+    alone = batch.simulate_batch([TABLE_I, MISMATCHED], t_final=2.0)
+    for name in STATE_NAMES:
+        np.testing.assert_allclose(run[name][[0, 2]], alone[name], rtol=1e-13, atol=1e-13)
+    assert math.isnan(batch.settling_time(run)[1])
+
+
+def test_settling_time_agrees_with_key_numbers(main_runs):
+    run, sim = main_runs
+    assert batch.settling_time(run)[0] == pytest.approx(simulate.settle_time(sim), abs=2e-3)
+
+
+def test_point_A_law_runs_in_the_batch_like_its_scalar_version():
+    from ddmr import point_a_control
+    run = batch.simulate_batch(TABLE_I, plant_point="A", law="point_A", t_final=1.0)
+    law = point_a_control.control_law(TABLE_I)
+    s = [run[n][0] for n in STATE_NAMES]
+    for j in (0, 10, 50):
+        vr, wr, vrd, wrd = paper_reference(run.t[j])
+        expected = law(s[0][j], s[1][j], s[2][j], s[3][j], s[4][j], s[7][j], s[8][j], s[9][j],
+                       vr, wr, vrd, wrd)
+        got = [run[n][0][j] for n in control.CONTROL_LAW_OUTPUTS]
+        np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(plant_params=[TABLE_I] * 3, controller_params=[TABLE_I] * 2), "same number of runs"),
+    (dict(plant_params=batch.parameter_arrays(TABLE_I, m_a=[10.0, 11.0]), torque_limit=[1, 2, 3]),
+     "same number of runs"),
+    (dict(pose0=([0.0, 0.1], 0.0, 0.0), n_runs=3), "n_runs"),
+    (dict(plant_params=[]), "empty"),
+    (dict(plant_params=batch.parameter_arrays(TABLE_I, R=[])), "empty"),
+    (dict(plant_params=batch.parameter_arrays(TABLE_I, R=[0.02, math.nan])), r"\['R'\]\[1\]"),
+    (dict(plant_params=batch.parameter_arrays(TABLE_I, m_a=[10.0, -1.0])), r"\['m_a'\]\[1\]"),
+    (dict(controller_params=batch.parameter_arrays(TABLE_I, k1=math.inf)), "k1"),
+    (dict(plant_params={"m_a": 10.0}), "missing"),
+    (dict(plant_params=[TABLE_I, "robot"]), r"plant_params\[1\]"),
+    (dict(pose0=(0.0, math.nan, 0.0)), r"pose0\[1\]"),
+    (dict(velocity0=(0.0,)), "velocity0"),
+    (dict(torque_limit=-1.0), "torque_limit"),
+    (dict(torque_limit=[1.0, math.nan]), "torque_limit"),
+    (dict(disturbance=0.1), "disturbance"),
+    (dict(disturbance=lambda t: (0.1,)), "disturbance"),
+    (dict(disturbance=lambda t: (math.nan, 0.0)), "disturbance"),
+    (dict(t_final=0.0), "t_final"),
+    (dict(step=math.inf), "step"),
+    (dict(law="unknown"), "law"),
+    (dict(plant_point="B"), "plant_point"),
+    (dict(method="Euler"), "method"),
+    (dict(record=("x", "speed")), "record"),
+    (dict(reference=lambda t: (2.0, math.nan, 0.0, 0.0)), "reference"),
+    (dict(law="point_A", controller_params=dataclasses.replace(TABLE_I, d=0.0)), "d"),
+])
+def test_bad_input_raises_value_error_naming_it(kwargs, message):
+    kwargs.setdefault("t_final", 0.1)
+    with pytest.raises(ValueError, match=message):
+        batch.simulate_batch(**kwargs)
+
+
+def test_result_refuses_unrecorded_names():
+    run = batch.simulate_batch(TABLE_I, t_final=0.1, record=("x_e",))
+    with pytest.raises(KeyError, match="recorded"):
+        run["tau_R"]
