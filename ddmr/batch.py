@@ -1,11 +1,12 @@
-"""Many closed loops at once: classical RK4 at a fixed step over numpy arrays of runs (issue 7).
+"""Many closed loops at once: a fixed-step Runge-Kutta method over numpy arrays of runs (issue 7).
 
 The closed loop is the one of ddmr.simulate (the reduced dynamics (10) and the kinematics of
 ddmr, the torque law (11), the law (14), (20), (27) of ddmr.control, the unicycle reference),
-but every run of a batch is a column of one (10, n) state array, so one evaluation of the
-right-hand side advances all runs.  The functions are lambdified (numpy, cse=True) from the same
-symbolic objects as ddmr.simulate's, with the robot parameters and gains as arguments instead
-of substituted numbers, so that each run can have its own:
+but every run of a batch is a column of one (7, n) robot state array (the reference pose is a
+(3, 1) array shared by the runs, or (3, n) if the runs start it differently), so one evaluation
+of the right-hand side advances all runs.  The functions are lambdified (numpy, cse=True) from
+the same symbolic objects as ddmr.simulate's, with the robot parameters and the gains as
+arguments instead of substituted numbers, so that each run can have its own:
 
   plant_params       the robot that is simulated (the reduced dynamics and its kinematics)
   controller_params  what the controller believes (the torque law (11)) and its gains k1..k4
@@ -22,9 +23,13 @@ simulate_batch() integrates; BatchResult holds the runs; settling_time() applies
 settling criterion to each run.  A run whose state becomes non-finite or exceeds state_limit is
 frozen and reported by index (BatchResult.diverged, .t_diverged); the others go on.
 
-Step: with the default STEP (2.5 ms) the main scenario agrees with ddmr.simulate's solve_ivp
-run (DOP853, rtol 1e-10) to about 3e-8 in the wheel angles and 1e-10 in the other states, well
-inside the 1e-6 of issue 7 (tests/test_batch.py and extensions/01_batch_simulator.ipynb).
+Method and step: the cost of a batch is the number of right-hand-side evaluations (stages) times
+the cost of one, so the default is a high-order formula at a large step: the 12-stage, 8th-order
+Dormand-Prince formula (scipy's DOP853 tableau) at 0.02 s, 6000 stages for 10 s.  On the main
+scenario it agrees with ddmr.simulate's solve_ivp run (DOP853, rtol 1e-10) to better than 1e-7 in
+every state, inside the 1e-6 of issue 7; classical RK4 needs a 2.5 ms step (16000 stages) for
+3e-8 (tests/test_batch.py, extensions/01_batch_simulator.ipynb, which also checks both orders).
+Parameter-only coefficients of (10) and (11) are evaluated once per batch, not at every stage.
 """
 from __future__ import annotations
 
