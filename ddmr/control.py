@@ -2,7 +2,7 @@
 
 The design follows the paper's two steps, for a tracked point that moves as a unicycle,
 x' = v cos phi, y' = v sin phi, phi' = omega.  That is the axle midpoint C: the paper's
-(15) holds for C and not for its point A (erratum E23), so the law and its proof are C's.
+(15) holds for C and not for its point A (erratum E24), so the law and its proof are C's.
 
   error pose (14)      q_e = [x_e, y_e, phi_e] = R(phi)^T (q_r - q)
   error dynamics (15)  q_e', by differentiating (14) along the kinematics
@@ -77,7 +77,7 @@ def _error_matrix(variant):
     _check("variant", variant, VARIANTS)
     matrix = sp.Matrix(rotation(phi).T)
     if variant == "printed":
-        matrix[1, 0] = -matrix[1, 0]  # (14) prints +sin(phi_c) in row 2, column 1 (erratum E21)
+        matrix[1, 0] = -matrix[1, 0]  # (14) prints +sin(phi_c) in row 2, column 1 (erratum E22)
     return sp.ImmutableMatrix(matrix)
 
 
@@ -86,7 +86,7 @@ def error_pose(variant="corrected"):
     """[x_e, y_e, phi_e]^T (3x1) of (14) in terms of x, y, phi, x_r, y_r, phi_r.
 
     variant="corrected": R(phi)^T (q_r - q); variant="printed": the matrix as printed in
-    (14), whose (2,1) entry is +sin(phi) (not a rotation; erratum E21).
+    (14), whose (2,1) entry is +sin(phi) (not a rotation; erratum E22).
     phi_e = phi_r - phi is not wrapped: the law uses it only through sin and cos.
     """
     return sp.ImmutableMatrix(_error_matrix(variant) * sp.Matrix([x_r - x, y_r - y, phi_r - phi]))
@@ -105,7 +105,7 @@ def error_dynamics(kinematics="C"):
     Differentiates the corrected (14) along the kinematics of the tracked point
     (kinematics="C": the unicycle point; "A": the paper's (6)) and of the reference, then
     writes q_r - q = R(phi) q_e.  For "C" this is (15); for "A" the y_e' row gains -d omega
-    (erratum E23).
+    (erratum E24).
     """
     _check("kinematics", kinematics, tuple(KINEMATICS))
     xd, yd, phid = KINEMATICS[kinematics]
@@ -144,7 +144,7 @@ def virtual_control():
     """(v_d, omega_d), the virtual velocity control of step 1, the paper's (18).
 
     v_d = k1 x_e + v_r cos phi_e, omega_d = k2 sin phi_e + omega_r + y_e v_r.
-    (The term y_e v_r carries a hidden weight of 1 rad/m^2, erratum E27.)
+    (The term y_e v_r carries a hidden weight of 1 rad/m^2, erratum E28.)
     """
     return (k1 * x_e + v_r * sp.cos(phi_e),
             k2 * sp.sin(phi_e) + omega_r + y_e * v_r)
@@ -186,10 +186,10 @@ def acceleration_law(variant="corrected"):
     """(u1, u2), the acceleration law (26)/(27) after (15) is substituted.
 
     In x_e, y_e, phi_e, v, omega, v_r, omega_r, v_r_dot, omega_r_dot and k1..k4; no
-    derivative of the robot's own velocities appears (erratum E37).
+    derivative of the robot's own velocities appears (erratum E38).
     variant="corrected": derived from V2 (it gives (28)); variant="printed": (27) as
     printed, whose u1 has v_r cos(phi_e) where the derivation gives v_r' cos(phi_e)
-    (erratum E32); u2 is the same in both.
+    (erratum E33); u2 is the same in both.
     """
     _check("variant", variant, VARIANTS)
     law1, law2 = _corrected_law()

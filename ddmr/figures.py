@@ -1,4 +1,4 @@
-"""The figures of Sec. V (Figs 3-9, numbered as the text numbers them; erratum E17) and the
+"""The figures of Sec. V (Figs 3-9, numbered as the text numbers them; erratum E18) and the
 comparison figures of the readings, drawn from Simulation objects of ddmr.simulate.
 
 Each fig* function takes the run to show and, optionally, `others`: a sequence of

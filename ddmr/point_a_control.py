@@ -1,7 +1,7 @@
 """A tracking controller for the centre of mass A itself (issue 7, item 6).
 
 The paper's law (14)-(29) is derived with the unicycle error dynamics (15), which hold for the
-axle midpoint C and not for its own point A (erratum E23); on the point-A plant it leaves a
+axle midpoint C and not for its own point A (erratum E24); on the point-A plant it leaves a
 tracking error of A.  Here A's position is made to track the reference position exactly, by
 input-output linearisation of A and one backstepping step to the acceleration u = nu':
 
@@ -15,7 +15,7 @@ input-output linearisation of A and one backstepping step to the acceleration u 
   torques            the torque law (11) of ddmr.dynamics, tau = B_bar^-1 (M_bar u + V_bar nu)
 
 V' is negative definite in (eps, e), so A's position error decays exponentially (no
-Barbalat argument needed, unlike E33).  The heading is not controlled: it is the internal
+Barbalat argument needed, unlike E34).  The heading is not controlled: it is the internal
 dynamics.  On eps = e = 0, psi = phi_r - phi obeys psi' = omega_r - (v_r / d) sin(psi)
 (zero_dynamics()), stable about sin(psi) = d omega_r / v_r when v_r > 0 and
 |d omega_r / v_r| < 1: the heading settles a little behind the path's (about 0.04 rad in the

@@ -14,7 +14,7 @@ One simulation core, fed only by what ddmr derives:
 
 simulate()          integrates this with scipy's solve_ivp (DOP853, rtol 1e-10, atol 1e-12)
 simulate_sampled()  the same loop with the law evaluated at a fixed sample step, torques held,
-                    and optionally the derivatives of (26) taken by backward differences (E37)
+                    and optionally the derivatives of (26) taken by backward differences (E38)
 key_numbers()       the numbers of issue 5 (torques at 0 and 0.1 s, u(0), largest errors,
                     settling time, final errors), with the paper's value where it quotes one
 PAPER_QUOTES        every number Sec. V quotes, typed once (the thing under test)
@@ -75,7 +75,7 @@ class SimulationError(RuntimeError):
 def paper_reference(t):
     """The reference of Sec. V: (v_r, omega_r, v_r', omega_r') = (2, 2 + sin t, 0, cos t).
 
-    Units m/s, rad/s, m/s^2, rad/s^2 (Sec. V gives none; erratum E38).  Any callable
+    Units m/s, rad/s, m/s^2, rad/s^2 (Sec. V gives none; erratum E39).  Any callable
     t -> (v_r, omega_r, v_r', omega_r') can be used as a reference.
     """
     return 2.0, 2.0 + math.sin(t), 0.0, math.cos(t)
@@ -190,7 +190,7 @@ def finite_difference_law(variant="corrected"):
     acceleration_law the derivative nu_d' of the virtual control (18) is taken along the
     error dynamics (15), which gives (27).  Here that term is swapped for nu_d' written with
     measured rates of the error pose, which is what Sec. V's finite difference estimates
-    (erratum E37).  Putting q_e' = (15) back gives (27) exactly (checked in the tests).
+    (erratum E38).  Putting q_e' = (15) back gives (27) exactly (checked in the tests).
     Symbols: ddmr.control's x_e, y_e, phi_e, v, omega, v_r, omega_r, v_r_dot, omega_r_dot,
     k1..k4, and XE_DOT, YE_DOT, PHIE_DOT.
     """
@@ -296,8 +296,8 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=10.0, pose0=(0.0
     reference_pose0  (x_r, y_r, phi_r) at t = 0
     plant_point      "C": the tracked point moves as x' = v cos phi, y' = v sin phi (what (15)
                      assumes; the main scenario); "A": the paper's (6)
-    law              "corrected" or "printed" (27) (erratum E32); error_pose: "corrected" or
-                     "printed" (14) (erratum E21)
+    law              "corrected" or "printed" (27) (erratum E33); error_pose: "corrected" or
+                     "printed" (14) (erratum E22)
     rtol, atol, max_step  solve_ivp's (method DOP853; see METHOD)
     t_eval           output times (increasing, in [0, t_final]); default a grid of step OUTPUT_STEP
     state_limit      a state beyond this magnitude stops the run with SimulationError
@@ -370,7 +370,7 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=10.0, st
                      derivative="backward", pose0=(0.0, 0.0, 0.0), velocity0=(0.0, 0.0),
                      reference_pose0=(0.0, 0.0, 0.0), plant_point="C", law="corrected",
                      error_pose="corrected", state_limit=STATE_LIMIT):
-    """A fixed-step, sampled-data reading of Sec. V (erratum E37): return a Simulation.
+    """A fixed-step, sampled-data reading of Sec. V (erratum E38): return a Simulation.
 
     At each sample t_k = k step the controller measures the state and computes
     u = (26) and tau = (11); tau is held until t_{k+1} (zero-order hold), and the plant and
@@ -667,9 +667,9 @@ READINGS = {
     "reference_velocity": dict(kind="simulate", kwargs={"velocity0": "reference"},
                                label="robot starts at the reference velocity"),
     "printed_14": dict(kind="simulate", kwargs={"error_pose": "printed"},
-                       label="printed (14) (E21)"),
+                       label="printed (14) (E22)"),
     "printed_27": dict(kind="simulate", kwargs={"law": "printed"},
-                       label="printed (27) (E32)"),
+                       label="printed (27) (E33)"),
     "point_A": dict(kind="simulate", kwargs={"plant_point": "A"},
                     label="point-A kinematics (6) in the plant"),
     "sampled_1e-3": dict(kind="sampled", kwargs={"step": 1e-3, "derivative": "exact"},
@@ -692,7 +692,7 @@ def run_reading(name, params=TABLE_I, reference=paper_reference, t_final=10.0):
     return run(params=params, reference=reference, t_final=t_final, **kwargs)
 
 
-#: Frames and signs in which the tracking error can be plotted (E40): name -> function of a
+#: Frames and signs in which the tracking error can be plotted (E41): name -> function of a
 #: Simulation giving (error in x, in y, in phi) arrays.
 ERROR_VIEWS = {
     "robot frame, q_r - q": lambda s: (s.x_e, s.y_e, s.phi_e),
