@@ -291,7 +291,11 @@ class NumericModel:
     nu_dot: object
     torques: object
     kinetic_energy: object
-    multipliers: object
+
+    def multipliers(self, phi, v, omega, tau_R, tau_L):
+        """(l1, l2, l3); generated on first use, since solving for lambda takes about 1.5 s
+        that a simulation, which never needs the multipliers, should not pay."""
+        return _numeric_multipliers(self.params, self.backend, self.point)(phi, v, omega, tau_R, tau_L)
 
 
 def _lambdify(args, expr, values, backend):
@@ -330,6 +334,10 @@ def _numeric_model(params, backend, point):
         nu_dot=_lambdify((_V, _OMEGA, _TAU_R, _TAU_L), model.nu_dot, values, backend),
         torques=_lambdify((_V, _OMEGA, u1, u2), torque_law(point), values, backend),
         kinetic_energy=_lambdify((_V, _OMEGA), model.energy, values, backend),
-        multipliers=_lambdify((_PHI, _V, _OMEGA, _TAU_R, _TAU_L), multipliers(point), values,
-                              backend),
     )
+
+
+@functools.lru_cache(maxsize=None)
+def _numeric_multipliers(params, backend, point):
+    return _lambdify((_PHI, _V, _OMEGA, _TAU_R, _TAU_L), multipliers(point),
+                     substitutions(params), backend)
