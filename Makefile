@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test clean-venv
+.PHONY: reproduce test bench clean-venv
 
 $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	rm -rf $(VENV)
@@ -23,6 +23,10 @@ reproduce: $(STAMP)
 # Unit tests and every notebook under nbval (full mode), in one pytest run.
 test: $(STAMP)
 	$(PY) -m pytest --nbval -q
+
+# Performance side by side (issue 8): writes benchmarks/results.json and prints a table (< 3 min).
+bench: $(STAMP)
+	$(PY) benchmarks/run.py
 
 clean-venv:
 	rm -rf $(VENV)

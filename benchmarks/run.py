@@ -1,0 +1,536 @@
+"""`make bench`: the project's speed where users feel it, each as a ratio against a baseline (issue 8).
+
+Usage: python benchmarks/run.py [--output PATH] [--skip-notebooks] [--notebook-repeats N]
+
+Writes benchmarks/results.json and prints a table.  This machine is shared and noisy, so each
+figure is a ratio against a baseline measured in the same run, alternating with it, and each
+ratio comes with the spread over its repeats.
+
+single run   ddmr.simulate.simulate() of the main scenario (Sec. V: DOP853, rtol 1e-10,
+             atol 1e-12, 1 ms output grid, its signals included) against reference_rhs.py, a
+             hand-written NumPy right-hand side of the corrected equations with the same
+             solve_ivp method, tolerances and output grid; best of several alternating runs.
+batch        ddmr.batch.simulate_batch() of 1000 runs against a loop of single
+             ddmr.simulate.simulate() runs (a subset of the same runs, scaled to 1000).
+notebooks    every notebook of the project (the Makefile's list) executed with nbclient, each in
+             a fresh kernel, in a temporary copy of the repository (so the repository is left
+             untouched), against notebooks that only import what each of ours imports.
+symbolic     building the model (10)-(11) and the law (27) and lambdifying them, in a fresh
+             process (ddmr.simulate.closed_loop()).
+"""
+from __future__ import annotations
+
+import argparse
+import ast
+import cProfile
+import datetime
+import gc
+import json
+import math
+import os
+import pathlib
+import platform
+import pstats
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import scipy
+
+import reference_rhs
+from ddmr import simulate as ddmr_simulate
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "benchmarks" / "results.json"
+#: The notebook ratio's spread over passes, written by a run with --notebook-repeats N > 1.
+NOTEBOOK_NOISE = ROOT / "benchmarks" / "notebook_noise.json"
+NOTEBOOK_FOLDERS = ("derivations", "reproduce", "extensions")
+#: What a notebook may need from the repository, copied into the temporary tree.
+COPIED = ("ddmr", *NOTEBOOK_FOLDERS, "figures", "paper_errata.md")
+
+#: The targets of issue 8: key -> (comparison, bound).
+TARGETS = {
+    "single_run_ratio": ("<=", 1.0),
+    "batch_speedup_vs_loop": (">=", 30.0),
+    "notebook_overhead_ratio": ("<=", 2.5),
+}
+#: The reference and ddmr solve the same equations at rtol 1e-10, atol 1e-12; on states of
+#: order 10 their trajectories agree to ~1e-11, so 1e-8 is a loose but meaningful bound.
+SINGLE_RUN_TOLERANCE = 1e-8
+SINGLE_RUN_REPEATS = 9
+SYMBOLIC_REPEATS = 3
+
+
+# --- helpers ---------------------------------------------------------------------------------
+
+def timed(func):
+    """(seconds, result) of func(), after a garbage collection so that one run's garbage is not
+    charged to the next."""
+    gc.collect()
+    start = time.perf_counter()
+    result = func()
+    return time.perf_counter() - start, result
+
+
+def alternate(first, second, repeats):
+    """Time first() and second() `repeats` times each, alternating which goes first.
+
+    Returns the two lists of seconds.  Alternating cancels a slow drift of the machine's speed.
+    """
+    a, b = [], []
+    for i in range(repeats):
+        order = ((first, a), (second, b)) if i % 2 == 0 else ((second, b), (first, a))
+        for func, sink in order:
+            sink.append(timed(func)[0])
+    return a, b
+
+
+def spread(values):
+    """Repeated measurements of one figure: median, min, max, (max - min) / median (one slow
+    repeat, e.g. another process waking up, sets it), and the interquartile range / median
+    (robust to such a repeat)."""
+    values = [float(v) for v in values]
+    median = statistics.median(values)
+    q1, _, q3 = statistics.quantiles(values, n=4, method="inclusive") if len(values) > 1 \
+        else (values[0],) * 3
+    return {"repeats": len(values), "median": median, "min": min(values), "max": max(values),
+            "relative_spread": (max(values) - min(values)) / median if median else None,
+            "relative_iqr": (q3 - q1) / median if median else None}
+
+
+def significant(value, digits=4):
+    """Round floats (recursively) to `digits` significant figures for the JSON file."""
+    if isinstance(value, dict):
+        return {k: significant(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [significant(v, digits) for v in value]
+    if isinstance(value, float) and math.isfinite(value) and value != 0.0:
+        return float(f"{value:.{digits - 1}e}")
+    return value
+
+
+def machine():
+    """Cores, CPU, Python, NumPy, SciPy, SymPy, the date, and the commit measured."""
+    import sympy
+    cpu = platform.processor() or None
+    try:
+        for line in pathlib.Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+
+    def git(*args):
+        try:
+            return subprocess.run(("git", *args), cwd=ROOT, capture_output=True, text=True,
+                                  check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return None
+
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return {
+        "cores": os.cpu_count(),
+        "cores_available": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
+        "cpu": cpu,
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "sympy": sympy.__version__,
+        "load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
+        "date": datetime.datetime.now(datetime.timezone.utc).date().isoformat(),
+        "datetime_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "git_commit": git("rev-parse", "HEAD"),
+        "git_tracked_files_modified": None if status is None else bool(status),
+    }
+
+
+def profile_summary(func, names=None, top=8):
+    """cProfile of one call of func: total, the share inside scipy's solve_ivp, the top functions
+    by own time (cProfile slows Python-level code, so read the shares, not the seconds).
+
+    names: {code filename: label} for generated functions ("<lambdifygenerated-N>").
+    """
+    names = names or {}
+    profiler = cProfile.Profile()
+    profiler.enable()
+    func()
+    profiler.disable()
+    stats = pstats.Stats(profiler)
+    entries = stats.stats  # (file, line, name) -> (cc, nc, tottime, cumtime, callers)
+    total = sum(tt for _, _, tt, _, _ in entries.values())
+    in_ivp = max((ct for (f, _, n), (_, _, _, ct, _) in entries.items()
+                  if n == "solve_ivp" and f.endswith("ivp.py")), default=0.0)
+    rows = sorted(entries.items(), key=lambda item: -item[1][2])[:top]
+
+    def where(key):
+        path, line, name = key
+        if path in names:
+            return f"{names[path]} (lambdified)"
+        return f"{pathlib.Path(path).name}:{line}({name})" if line else name
+
+    return {"profiled_seconds": total, "share_in_solve_ivp": in_ivp / total,
+            "top_by_own_time": [{"function": where(k), "calls": v[1], "share": v[2] / total}
+                                for k, v in rows]}
+
+
+# --- single run --------------------------------------------------------------------------------
+
+def generated_names():
+    """{code filename: "ClosedLoop.field"} of the main scenario's lambdified functions."""
+    loop = ddmr_simulate.closed_loop()
+    return {getattr(loop, f).__code__.co_filename: f"ClosedLoop.{f}"
+            for f in loop.__dataclass_fields__ if hasattr(getattr(loop, f), "__code__")}
+
+
+def bench_single_run(repeats=SINGLE_RUN_REPEATS):
+    """ddmr's main-scenario simulate() against the hand-written reference, alternating."""
+    sim = ddmr_simulate.simulate()  # builds and caches ddmr's numeric functions (not timed)
+    grid = np.array(sim.t)
+    reference = reference_rhs.simulate(grid)
+    deviation = np.max(np.abs(reference - sim.state().T), axis=1)
+    worst = float(deviation.max())
+    assert worst < SINGLE_RUN_TOLERANCE, (
+        f"the reference and ddmr disagree by {worst:.3g} (> {SINGLE_RUN_TOLERANCE:g}): "
+        f"{dict(zip(ddmr_simulate.STATE_NAMES, deviation))}")
+    ours, theirs = alternate(ddmr_simulate.simulate, lambda: reference_rhs.simulate(grid), repeats)
+    ratios = [a / b for a, b in zip(ours, theirs)]
+    return {
+        "single_run_ratio": min(ours) / min(theirs),
+        "single_run_ratio_noise": spread(ratios),
+        "single_run_max_deviation": worst,
+        "single_run": {
+            "ddmr_best_seconds": min(ours), "reference_best_seconds": min(theirs),
+            "ddmr_seconds": spread(ours), "reference_seconds": spread(theirs),
+            "rhs_evaluations": sim.settings["n_rhs"], "output_points": int(grid.size),
+            "max_deviation_per_state": dict(zip(ddmr_simulate.STATE_NAMES, map(float, deviation))),
+            "what_is_timed": "ddmr.simulate.simulate() with its defaults (integration on a 1 ms "
+                             "grid and the signals u, tau, q_e, e on it) against "
+                             "reference_rhs.simulate(t_eval=the same grid) (states only)",
+            "profile_of_ddmr": profile_summary(ddmr_simulate.simulate, generated_names()),
+        },
+    }
+
+
+# --- batch -------------------------------------------------------------------------------------
+
+BATCH_RUNS = 1000
+#: Single runs in the loop that the batch is compared with, scaled to BATCH_RUNS (a loop of
+#: 1000 solve_ivp runs would take a minute of the three `make bench` may take).
+LOOP_RUNS = 20
+BATCH_REPEATS = 3
+#: Issue 7: every state of the batch within 1e-6 of the solve_ivp run.
+BATCH_TOLERANCE = 1e-6
+
+
+def batch_starts(n, seed=8):
+    """n starting poses (x, y, phi) around the reference's start: +-0.5 m, +-0.5 rad (fixed seed)."""
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-0.5, 0.5, size=(3, n))
+
+
+def bench_batch(repeats=BATCH_REPEATS):
+    """BATCH_RUNS runs of ddmr.batch.simulate_batch against a loop of LOOP_RUNS single
+    ddmr.simulate.simulate() runs of the same starts, scaled; alternating, best of `repeats`."""
+    from ddmr import TABLE_I, batch
+
+    starts = batch_starts(BATCH_RUNS)
+    record = ddmr_simulate.STATE_NAMES
+
+    def run_batch():
+        return batch.simulate_batch(TABLE_I, pose0=tuple(starts), record=record)
+
+    grid = np.array(run_batch().t)  # also builds and caches the batch's functions (not timed)
+
+    def run_loop():
+        return [ddmr_simulate.simulate(pose0=tuple(starts[:, i]), t_eval=grid)
+                for i in range(LOOP_RUNS)]
+
+    result, singles = run_batch(), run_loop()
+    deviation = max(float(np.max(np.abs(result[name][i] - getattr(single, name))))
+                    for i, single in enumerate(singles) for name in record)
+    assert not result.diverged.any(), "a batch run diverged"
+    assert deviation < BATCH_TOLERANCE, f"batch and single runs differ by {deviation:.3g}"
+    batch_times, loop_times = alternate(run_batch, run_loop, repeats)
+    loop_scaled = [t * BATCH_RUNS / LOOP_RUNS for t in loop_times]
+    speedups = [lo / b for lo, b in zip(loop_scaled, batch_times)]
+    return {
+        "batch_runs_per_second": BATCH_RUNS / min(batch_times),
+        "batch_speedup_vs_loop": min(loop_scaled) / min(batch_times),
+        "batch_speedup_vs_loop_noise": spread(speedups),
+        "batch_max_deviation": deviation,
+        "batch": {
+            "runs": BATCH_RUNS, "loop_runs": LOOP_RUNS,
+            "loop_scaling": f"the loop ran {LOOP_RUNS} single runs; its time is scaled by "
+                            f"{BATCH_RUNS}/{LOOP_RUNS}",
+            "batch_best_seconds": min(batch_times), "batch_seconds": spread(batch_times),
+            "loop_best_seconds_scaled": min(loop_scaled), "loop_seconds_scaled": spread(loop_scaled),
+            "settings": {k: v for k, v in result.settings.items()
+                         if isinstance(v, (int, float, str, bool)) or v is None},
+            "max_deviation_over": f"every state of the {LOOP_RUNS} looped runs on the batch's "
+                                  f"output grid ({grid.size} points)",
+            "what_is_timed": f"ddmr.batch.simulate_batch(TABLE_I, pose0=<{BATCH_RUNS} starts>, "
+                             f"record=STATE_NAMES) against ddmr.simulate.simulate(pose0=start, "
+                             f"t_eval=the batch's grid) in a loop",
+        },
+    }
+
+
+# --- symbolic build ----------------------------------------------------------------------------
+
+BUILD_SCRIPT = r"""
+import json, time
+start = time.perf_counter()
+import numpy, scipy.integrate, sympy
+from ddmr import simulate
+imported = time.perf_counter()
+simulate.closed_loop()  # reduced model (10), torque law (11), law (14), (20), (27); lambdified
+built = time.perf_counter()
+print(json.dumps({"import": imported - start, "build": built - imported}))
+"""
+
+
+def bench_symbolic(repeats=SYMBOLIC_REPEATS):
+    """Fresh processes: import, then build and lambdify the closed loop from nothing."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    builds, imports, processes = [], [], []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env,
+                             capture_output=True, text=True, check=True)
+        processes.append(time.perf_counter() - start)
+        parts = json.loads(out.stdout.strip().splitlines()[-1])
+        builds.append(parts["build"])
+        imports.append(parts["import"])
+    return {
+        "symbolic_build_seconds": min(builds),
+        "symbolic_build_seconds_noise": spread(builds),
+        "symbolic_build": {
+            "what_is_timed": "ddmr.simulate.closed_loop() in a fresh process: the symbolic "
+                             "model and law built from nothing and lambdified (imports excluded, "
+                             "given beside)",
+            "import_seconds": spread(imports), "whole_process_seconds": spread(processes)},
+    }
+
+
+# --- notebooks ---------------------------------------------------------------------------------
+
+def notebook_paths(root):
+    """The Makefile's NOTEBOOKS: each folder's notebooks in name order."""
+    return [p for folder in NOTEBOOK_FOLDERS for p in sorted((root / folder).glob("*.ipynb"))]
+
+
+def import_lines(nb):
+    """The top-level import statements of a notebook's code cells, in order."""
+    lines = []
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        source = "\n".join(line for line in cell.source.splitlines()
+                           if not line.lstrip().startswith(("%", "!")))  # IPython magics
+        try:
+            tree = ast.parse(source)
+        except SyntaxError:
+            continue
+        lines += [ast.get_source_segment(source, node) for node in tree.body
+                  if isinstance(node, (ast.Import, ast.ImportFrom))]
+    return lines
+
+
+def cell_seconds(nb):
+    """(seconds, index, first line) of each executed code cell, from nbclient's timing record."""
+    rows = []
+    for i, cell in enumerate(nb.cells):
+        timing = cell.metadata.get("execution", {})
+        start, end = timing.get("iopub.execute_input"), timing.get("shell.execute_reply")
+        if cell.cell_type == "code" and start and end:
+            seconds = (datetime.datetime.fromisoformat(end.replace("Z", "+00:00"))
+                       - datetime.datetime.fromisoformat(start.replace("Z", "+00:00"))).total_seconds()
+            rows.append((seconds, i, (cell.source.splitlines() or [""])[0][:60]))
+    return rows
+
+
+def bench_notebooks(repeats=1, noise_file=NOTEBOOK_NOISE):
+    """Every notebook against an imports-only notebook, alternating, in a temporary copy."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    def execute(nb, folder, timing=False):
+        client = NotebookClient(nb, timeout=600, kernel_name="python3", record_timing=timing,
+                                resources={"metadata": {"path": str(folder)}})
+        # The kernel's stderr (a warning about its TCP transport on every start) is dropped;
+        # errors in cells still reach nbclient and stop the run.
+        return timed(lambda: client.execute(stderr=subprocess.DEVNULL))[0]
+
+    with tempfile.TemporaryDirectory(prefix="ddmr-bench-") as tmp:
+        tmp = pathlib.Path(tmp)
+        for name in COPIED:
+            source = ROOT / name
+            if source.is_dir():
+                shutil.copytree(source, tmp / name,
+                                ignore=shutil.ignore_patterns("__pycache__", ".ipynb_checkpoints"))
+            elif source.exists():
+                shutil.copy2(source, tmp / name)
+        # Kernels inherit the environment: `import ddmr` then finds the copy, whose figures/
+        # is the one the notebooks write into.
+        saved = os.environ.get("PYTHONPATH")
+        os.environ["PYTHONPATH"] = str(tmp) + (os.pathsep + saved if saved else "")
+        try:
+            probe = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+                "import ddmr, pathlib\nprint(pathlib.Path(ddmr.__file__).resolve())")])
+            execute(probe, tmp)  # also warms the kernel start-up (first start is slower)
+            where = probe.cells[0].outputs[0]["text"].strip()
+            assert where.startswith(str(tmp.resolve())), f"kernels import ddmr from {where}, not the copy"
+            kernel_start = execute(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("")]), tmp)
+
+            paths = notebook_paths(tmp)
+            per_notebook, cells = [], []
+            suite_totals, base_totals = [], []
+            for r in range(repeats):
+                suite = base = 0.0
+                for i, path in enumerate(paths):
+                    nb = nbformat.read(path, as_version=4)
+                    imports_only = nbformat.v4.new_notebook(
+                        cells=[nbformat.v4.new_code_cell("\n".join(import_lines(nb)))])
+                    if (i + r) % 2 == 0:
+                        b = execute(imports_only, path.parent)
+                        s = execute(nb, path.parent, timing=True)
+                    else:
+                        s = execute(nb, path.parent, timing=True)
+                        b = execute(imports_only, path.parent)
+                    suite, base = suite + s, base + b
+                    name = str(path.relative_to(tmp))
+                    if r == 0:
+                        per_notebook.append({"notebook": name, "seconds": s, "imports_only_seconds": b})
+                        cells += [(sec, name, idx, first) for sec, idx, first in cell_seconds(nb)]
+                    print(f"  {name}: {s:.1f} s (imports only {b:.1f} s)", flush=True)
+                suite_totals.append(suite)
+                base_totals.append(base)
+        finally:
+            if saved is None:
+                os.environ.pop("PYTHONPATH", None)
+            else:
+                os.environ["PYTHONPATH"] = saved
+
+    ratios = [s / b for s, b in zip(suite_totals, base_totals)]
+    cells.sort(reverse=True)
+    in_cells = sum(c[0] for c in cells)
+    result = {
+        "notebook_suite_seconds": min(suite_totals),
+        "notebook_overhead_ratio": min(suite_totals) / min(base_totals),
+        "notebooks": {
+            "count": len(paths),
+            "imports_only_suite_seconds": min(base_totals),
+            "kernel_start_seconds": kernel_start,
+            "seconds_in_cells": in_cells,
+            "per_notebook": per_notebook,
+            "slowest_cells": [{"seconds": s, "notebook": n, "cell": i, "first_line": f}
+                              for s, n, i, f in cells[:10]],
+            "what_is_timed": "nbclient execution of each notebook in a fresh kernel (kernel "
+                             "start included), in a temporary copy of the repository; the "
+                             "baseline notebook has one cell with the same notebook's imports",
+        },
+    }
+    if repeats > 1:
+        noise = {**spread(ratios), "suite_seconds": spread(suite_totals),
+                 "measured": f"in this run, {repeats} passes"}
+        result["notebook_overhead_ratio_noise"] = noise
+        noise_file.write_text(json.dumps(significant(
+            {**noise, "date": datetime.date.today().isoformat()}), indent=2, sort_keys=True) + "\n")
+    elif noise_file.exists():
+        # One pass is what the 3-minute budget allows (the suite is most of `make bench`); its
+        # noise is the spread measured by the last run with --notebook-repeats N > 1.
+        noise = json.loads(noise_file.read_text())
+        noise["measured"] = (f"in a separate run with --notebook-repeats {noise['repeats']} "
+                             f"on {noise.pop('date')} ({noise_file.name})")
+        result["notebook_overhead_ratio_noise"] = noise
+    return result
+
+
+# --- the table ---------------------------------------------------------------------------------
+
+ROWS = (
+    ("single_run_ratio", "x", "single_run_ratio_noise"),
+    ("single_run_max_deviation", "", None),
+    ("batch_runs_per_second", "1/s", None),
+    ("batch_speedup_vs_loop", "x", "batch_speedup_vs_loop_noise"),
+    ("batch_max_deviation", "", None),
+    ("notebook_suite_seconds", "s", None),
+    ("notebook_overhead_ratio", "x", "notebook_overhead_ratio_noise"),
+    ("symbolic_build_seconds", "s", "symbolic_build_seconds_noise"),
+)
+
+
+def verdict(key, value):
+    if key not in TARGETS or value is None:
+        return "", ""
+    op, bound = TARGETS[key]
+    met = value <= bound if op == "<=" else value >= bound
+    return f"{op} {bound:g}", "met" if met else "MISSED"
+
+
+def table(results):
+    lines = [f"{'figure':<26} {'value':>12}  {'target':<8} {'':<6} noise over repeats: "
+             f"(max - min) / median, IQR / median",
+             "-" * 92]
+    for key, unit, noise_key in ROWS:
+        if key not in results:
+            lines.append(f"{key:<26} {'(not measured)':>12}")
+            continue
+        value = results[key]
+        target, met = verdict(key, value)
+        text = f"{value:.3g}" if abs(value) < 1e-3 or abs(value) >= 1e4 else f"{value:.4g}"
+        noise = ""
+        if noise_key and noise_key in results:
+            n = results[noise_key]
+            rel = n.get("relative_spread")
+            noise = (f"{rel:.1%}, {n['relative_iqr']:.1%} ({n['repeats']} repeats)"
+                     if rel is not None else "")
+            if "measured" in n and not n["measured"].startswith("in this run"):
+                noise += " [" + n["measured"] + "]"
+        lines.append(f"{key:<26} {text + (' ' + unit if unit else ''):>12}  {target:<8} {met:<6} {noise}")
+    m = results["machine"]
+    lines.append("-" * 92)
+    lines.append(f"{m['date']}, {m['cores']} cores ({m['cpu']}), Python {m['python']}, "
+                 f"NumPy {m['numpy']}, SciPy {m['scipy']}, SymPy {m['sympy']}; "
+                 f"make bench took {results['bench_seconds']:.0f} s")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--output", type=pathlib.Path, default=RESULTS)
+    parser.add_argument("--skip-notebooks", action="store_true",
+                        help="leave out the notebook suite (most of the run time)")
+    parser.add_argument("--notebook-repeats", type=int, default=1,
+                        help="passes over the notebook suite (default 1: the time budget)")
+    args = parser.parse_args(argv)
+    if args.notebook_repeats < 1:
+        parser.error(f"--notebook-repeats must be >= 1, got {args.notebook_repeats}")
+
+    start = time.perf_counter()
+    results = {"machine": machine(), "targets": {k: f"{op} {b:g}" for k, (op, b) in TARGETS.items()}}
+    print("single run ...", flush=True)
+    results.update(bench_single_run())
+    print("batch ...", flush=True)
+    results.update(bench_batch())
+    print("symbolic build ...", flush=True)
+    results.update(bench_symbolic())
+    if not args.skip_notebooks:
+        print("notebooks ...", flush=True)
+        results.update(bench_notebooks(args.notebook_repeats,
+                                       args.output.parent / NOTEBOOK_NOISE.name))
+    results["bench_seconds"] = time.perf_counter() - start
+    results = significant(results)
+    args.output.write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
+    print(table(results))
+    print(f"written to {args.output.relative_to(ROOT) if args.output.is_relative_to(ROOT) else args.output}")
+
+
+if __name__ == "__main__":
+    main()
