@@ -20,9 +20,10 @@ $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 reproduce: $(STAMP)
 	$(PY) tools/run_notebooks.py $(NOTEBOOKS)
 
-# Unit tests and every notebook under nbval (full mode), in one pytest run.
+# Unit tests and every notebook under nbval (full mode), in one pytest run; notebooks are
+# spread over the cores one file per worker (--dist loadfile keeps a notebook's cells in order).
 test: $(STAMP)
-	$(PY) -m pytest --nbval -q
+	$(PY) -m pytest --nbval -q -n auto --dist loadfile
 
 # Performance side by side (issue 8): writes benchmarks/results.json and prints a table (< 3 min).
 bench: $(STAMP)

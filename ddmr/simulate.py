@@ -37,7 +37,7 @@ from . import control as ctl
 from . import dynamics as dyn
 from . import kinematics as kin
 from .parameters import TABLE_I, RobotParameters
-from .symbols import omega, phi, substitutions, v
+from .symbols import omega, phi, substitutions, tau_L, tau_R, v, x, y
 
 #: The integrated state, in this order: the tracked point's pose, nu, wheel angles, reference pose.
 STATE_NAMES = ("x", "y", "phi", "v", "omega", "theta_R", "theta_L", "x_r", "y_r", "phi_r")
@@ -149,6 +149,8 @@ class ClosedLoop:
         -> (u1, u2, x_e, y_e, phi_e, e4, e5)                      ddmr.control.control_law
     torques(v, omega, u1, u2) -> (tau_R, tau_L)                 the torque law (11)
     nu_dot(v, omega, tau_R, tau_L) -> (v', omega')              the reduced dynamics (10)
+    law_array, torques_array: law and torques from the numpy backends (the same expressions),
+    which compute the signals on a whole output grid in one call
     """
 
     rates: object
@@ -156,6 +158,8 @@ class ClosedLoop:
     law: object
     torques: object
     nu_dot: object
+    law_array: object
+    torques_array: object
 
 
 @functools.lru_cache(maxsize=None)
@@ -167,13 +171,46 @@ def _rates(params, point):
 
 
 @functools.lru_cache(maxsize=None)
+def vector_field(params=TABLE_I, plant_point="C", law="corrected", error_pose="corrected"):
+    """The closed loop's right-hand side as one generated function (what simulate() integrates).
+
+    f(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r', omega_r') -> the 10 rates in
+    STATE_NAMES order: the law (14), (27) of ddmr.control put into the torque law (11), that
+    into the reduced dynamics (10) of ddmr.dynamics, with q' = S(q) nu of ddmr.kinematics for
+    the plant point and the reference unicycle, composed symbolically and lambdified once
+    (math backend, cse=True).  One call per evaluation instead of five: the same expressions
+    as ClosedLoop's functions, less per-call overhead.
+    """
+    _choice("plant_point", plant_point, PLANT_POINTS)
+    values = substitutions(params)
+    plain = sp.symbols(ctl.CONTROL_LAW_ARGS)
+    to_plain = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
+                        plain[:10]))
+    to_plain.update({ctl.v_r_dot: plain[10], ctl.omega_r_dot: plain[11]})
+    pose = dict(zip((ctl.x_e, ctl.y_e, ctl.phi_e), ctl.error_pose(error_pose)))
+    u1, u2 = (sp.sympify(u).xreplace(pose) for u in ctl.acceleration_law(law))
+    tau = dyn.torque_law().xreplace({dyn.u1: u1, dyn.u2: u2})
+    nu_dot = dyn.reduced_model().nu_dot.xreplace({tau_R: tau[0], tau_L: tau[1]})
+    nu = sp.Matrix(kin.nu_vector())
+    rates = sp.Matrix(kin.velocity_map(plant_point)) * nu
+    reference = (sp.Matrix(kin.velocity_map("C")) * nu)[:3, :].xreplace(
+        {phi: ctl.phi_r, v: ctl.v_r, omega: ctl.omega_r})
+    out = [*rates[:3], *nu_dot, *rates[3:], *reference]
+    out = [sp.sympify(e).xreplace(values).xreplace(to_plain) for e in out]
+    return sp.lambdify(plain, tuple(out), modules="math", cse=True)
+
+
+@functools.lru_cache(maxsize=None)
 def closed_loop(params=TABLE_I, plant_point="C", law="corrected", error_pose="corrected"):
     """The ClosedLoop of one configuration (cached: the symbolic builds happen once)."""
     _choice("plant_point", plant_point, PLANT_POINTS)
     model = dyn.numeric_model(params)
     return ClosedLoop(rates=_rates(params, plant_point), reference_rates=_rates(params, "C"),
                       law=ctl.control_law(params, variant=law, error_variant=error_pose),
-                      torques=model.torques, nu_dot=model.nu_dot)
+                      torques=model.torques, nu_dot=model.nu_dot,
+                      law_array=ctl.control_law(params, variant=law, error_variant=error_pose,
+                                                backend="numpy"),
+                      torques_array=dyn.numeric_model(params, backend="numpy").torques)
 
 
 def _measured_derivative(expr):
@@ -267,6 +304,19 @@ def _signals(loop, reference, t, s):
     return (u1, u2, tau_R, tau_L, x_e, y_e, phi_e, e4, e5, v_r, om_r)
 
 
+def _signals_on_grid(loop, reference, times, states):
+    """The signals at many times at once (states: shape (10, len(times))), numpy backends:
+    the same expressions as _signals, one call for the whole grid instead of one per time."""
+    x, y, ph, vv, om, _, _, xr, yr, phr = states
+    ref = np.array([tuple(reference(ti)) for ti in times], dtype=float).reshape(len(times), 4).T
+    v_r, om_r, v_r_dot, om_r_dot = ref
+    u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law_array(x, y, ph, vv, om, xr, yr, phr, v_r, om_r,
+                                                     v_r_dot, om_r_dot)
+    tau_R, tau_L = loop.torques_array(vv, om, u1, u2)
+    return np.array(np.broadcast_arrays(u1, u2, tau_R, tau_L, x_e, y_e, phi_e, e4, e5, v_r, om_r),
+                    dtype=float)
+
+
 def _make(t, states, signals, params, reference, settings, solution=None):
     arrays = {}
     for name, column in zip(STATE_NAMES + SIGNAL_NAMES, list(states) + list(signals)):
@@ -321,24 +371,19 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=10.0, pose0=(0.0
             raise ValueError(f"t_eval must be increasing finite times in [0, t_final], got {t_eval!r}")
 
     loop = closed_loop(params, plant_point, law, error_pose)
-    rates, ref_rates, control, torques, nu_dot = (loop.rates, loop.reference_rates, loop.law,
-                                                  loop.torques, loop.nu_dot)
+    field = vector_field(params, plant_point, law, error_pose)
     isfinite = math.isfinite
 
     def rhs(t, s):
-        x, y, ph, vv, om, _, _, xr, yr, phr = s
-        ref = v_r, om_r, v_r_dot, om_r_dot = reference(t)
+        # Python floats: arithmetic on numpy scalars (what unpacking s gives) is ~3x slower.
+        x, y, ph, vv, om, _, _, xr, yr, phr = s.tolist()
+        ref = reference(t)
         if not all(map(isfinite, ref)):
             raise SimulationError(_describe(t, s, f"the reference returned {tuple(ref)!r}"))
         try:
-            u1, u2 = control(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)[:2]
-            tau_R, tau_L = torques(vv, om, u1, u2)
-            v_dot, om_dot = nu_dot(vv, om, tau_R, tau_L)
-            xd, yd, phd, thRd, thLd = rates(ph, vv, om)
-            xrd, yrd, phrd = ref_rates(phr, v_r, om_r)[:3]
+            out = field(x, y, ph, vv, om, xr, yr, phr, *ref)
         except (OverflowError, ValueError, ZeroDivisionError) as error:
             raise SimulationError(_describe(t, s, f"the model could not be evaluated ({error})")) from None
-        out = (xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd)
         if not all(map(isfinite, out)):
             bad = next(n for n, val in zip(STATE_NAMES, out) if not isfinite(val))
             raise SimulationError(_describe(t, s, f"the rate of {bad} is not finite"))
@@ -358,7 +403,7 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=10.0, pose0=(0.0
         raise SimulationError(_describe(sol.t[-1], sol.y[:, -1], f"the integrator stopped: {sol.message}"))
 
     states = sol.sol(t_eval)
-    signals = np.array([_signals(loop, reference, ti, si) for ti, si in zip(t_eval, states.T)]).T
+    signals = _signals_on_grid(loop, reference, t_eval, states)
     settings = dict(kind="continuous", plant_point=plant_point, law=law, error_pose=error_pose,
                     pose0=pose0, velocity0=velocity0, reference_pose0=reference_pose0,
                     t_final=t_final, method=METHOD, rtol=rtol, atol=atol, max_step=float(max_step),

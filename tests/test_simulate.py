@@ -236,3 +236,28 @@ def test_round_significant():
     assert round_significant(0.0997625, 4) == 0.09976
     assert round_significant(4.7e-10, 6) == 0.0
     assert round_significant([1.23456, None], 3) == [1.23, None]
+
+
+def test_vector_field_equals_the_composed_closed_loop_functions():
+    # simulate() integrates vector_field, one generated function; it must equal the chain
+    # law -> torques (11) -> nu_dot (10) and the rates q' = S nu of the ClosedLoop, built
+    # from the same symbolic objects, so that the two numeric paths cannot drift apart.
+    import random
+
+    from ddmr.simulate import closed_loop, vector_field
+    rng = random.Random(3)
+    for plant_point in ("C", "A"):
+        for law in ("corrected", "printed"):
+            field = vector_field(TABLE_I, plant_point, law, "corrected")
+            loop = closed_loop(TABLE_I, plant_point, law, "corrected")
+            for _ in range(20):
+                x, y, ph, vv, om, xr, yr, phr = (rng.uniform(-2, 2) for _ in range(8))
+                v_r, om_r, v_r_dot, om_r_dot = (rng.uniform(-3, 3) for _ in range(4))
+                u1, u2 = loop.law(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)[:2]
+                tau_R, tau_L = loop.torques(vv, om, u1, u2)
+                v_dot, om_dot = loop.nu_dot(vv, om, tau_R, tau_L)
+                xd, yd, phd, thRd, thLd = loop.rates(ph, vv, om)
+                xrd, yrd, phrd = loop.reference_rates(phr, v_r, om_r)[:3]
+                expected = (xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd)
+                got = field(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)
+                assert got == pytest.approx(expected, rel=1e-12, abs=1e-12)
