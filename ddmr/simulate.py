@@ -568,40 +568,34 @@ def settle_time(sim, position=SETTLE_POSITION, heading=SETTLE_HEADING):
 
 #: The numbers Sec. V quotes, typed once (the thing under test).  Each: value, unit, the key of
 #: key_numbers() it is compared with (for the errors: the signed extreme, as the paper quotes
-#: signed values), and the sentence of Sec. V it comes from.
+#: signed values), and where in Sec. V it is quoted (paraphrased: the paper's sentences are not
+#: copied into the project).
 PAPER_QUOTES = {
     "pose_agreement_time": dict(
         value=1.8, unit="s", key="settle_time",
-        sentence="Focus on Fig. 4, one can observe that the position (x, y) and orientation (phi) of "
-                 "mobile robot will be in accordance with the reference position (x_r, y_r) and "
-                 "orientation (phi_r) in 1.8 seconds."),
+        source="Sec. V, fourth paragraph (Fig. 4): position and orientation agree with the "
+               "reference within 1.8 s"),
     "error_convergence_time": dict(
         value=2.0, unit="s", key="settle_time",
-        sentence="However, the tracking errors will converge to zero after just 2 seconds."),
+        source="Sec. V, last paragraph (Fig. 9): the tracking errors reach zero after 2 s"),
     "max_x_error": dict(
         value=-0.097, unit="m", key="extreme_x_e",
-        sentence="Fig. 9 demonstrates that the maximum tracking error of the position (x, y) and "
-                 "orientation phi are (-0.097, -0.278) m and 1 rad respectively."),
+        source="Sec. V, last paragraph (Fig. 9): largest position error, x component, -0.097 m"),
     "max_y_error": dict(
         value=-0.278, unit="m", key="extreme_y_e",
-        sentence="Fig. 9 demonstrates that the maximum tracking error of the position (x, y) and "
-                 "orientation phi are (-0.097, -0.278) m and 1 rad respectively."),
+        source="Sec. V, last paragraph (Fig. 9): largest position error, y component, -0.278 m"),
     "max_phi_error": dict(
         value=1.0, unit="rad", key="extreme_phi_e",
-        sentence="Fig. 9 demonstrates that the maximum tracking error of the position (x, y) and "
-                 "orientation phi are (-0.097, -0.278) m and 1 rad respectively."),
+        source="Sec. V, last paragraph (Fig. 9): largest orientation error, 1 rad"),
     "tau_R_start": dict(
         value=0.0, unit="N m", key="tau_R_0",
-        sentence="The torque of the right wheel rises from 0 to 2.116 Nm in 0.1s and then recovers "
-                 "rapidly to a normal level"),
+        source="Sec. V, fifth paragraph (Fig. 8): the right torque starts from 0"),
     "tau_R_after_0p1": dict(
         value=2.116, unit="N m", key="tau_R_0p1",
-        sentence="The torque of the right wheel rises from 0 to 2.116 Nm in 0.1s and then recovers "
-                 "rapidly to a normal level"),
+        source="Sec. V, fifth paragraph (Fig. 8): the right torque reaches 2.116 N m at 0.1 s"),
     "tau_L_start": dict(
         value=6.726, unit="N m", key="tau_L_0",
-        sentence="while the torque of the left encounters a sharp reduction from 6.726 Nm to a "
-                 "reasonable level at the beginning."),
+        source="Sec. V, fifth paragraph (Fig. 8): the left torque falls from 6.726 N m at the start"),
 }
 
 #: Definitions and units of key_numbers(); the paper's value comes from PAPER_QUOTES.
