@@ -115,39 +115,36 @@ def fig9_tracking_errors(sim, others=()):
                       "Fig. 9: tracking errors (robot frame, (14))", label="robot")
 
 
-def readings_errors(runs, t_max=None):
-    """The tracking errors (14) of several runs ({label: Simulation}), one line each."""
-    fig, axes = _figure(3)
-    for ax, (ylabel, name) in zip(axes, (("x_e (m)", "x_e"), ("y_e (m)", "y_e"),
-                                         ("phi_e (rad)", "phi_e"))):
+def _runs_plot(runs, panels, title, t_max, held=False):
+    """Several runs ({label: Simulation}) on stacked panels [(ylabel, signal name)], one line
+    each, the first in the ACTUAL style; held: sampled runs drawn as steps (held torques)."""
+    fig, axes = _figure(len(panels))
+    for ax, (ylabel, name) in zip(axes, panels):
         for i, (label, sim) in enumerate(runs.items()):
             style = ACTUAL if i == 0 else _style(i - 1)
+            if held and sim.settings.get("kind") == "sampled":
+                style = {**style, "drawstyle": "steps-post"}
             keep = sim.t <= (t_max if t_max is not None else np.inf)
             ax.plot(sim.t[keep], getattr(sim, name)[keep], label=label, **style)
         ax.set_ylabel(ylabel)
     axes[0].legend(loc="best", fontsize=7)
     axes[-1].set_xlabel(TIME_LABEL)
-    axes[0].set_title("Readings of Sec. V: tracking errors")
+    axes[0].set_title(title)
     fig.tight_layout()
     return fig
+
+
+def readings_errors(runs, t_max=None):
+    """The tracking errors (14) of several runs ({label: Simulation}), one line each."""
+    return _runs_plot(runs, (("x_e (m)", "x_e"), ("y_e (m)", "y_e"), ("phi_e (rad)", "phi_e")),
+                      "Readings of Sec. V: tracking errors", t_max)
 
 
 def readings_torques(runs, t_max=0.5):
-    """tau_R and tau_L of several runs over the first t_max seconds (the start the paper quotes)."""
-    fig, axes = _figure(2)
-    for ax, (ylabel, name) in zip(axes, (("tau_R (N m)", "tau_R"), ("tau_L (N m)", "tau_L"))):
-        for i, (label, sim) in enumerate(runs.items()):
-            style = ACTUAL if i == 0 else _style(i - 1)
-            if sim.settings.get("kind") == "sampled":   # torques held between samples
-                style = {**style, "drawstyle": "steps-post"}
-            keep = sim.t <= t_max
-            ax.plot(sim.t[keep], getattr(sim, name)[keep], label=label, **style)
-        ax.set_ylabel(ylabel)
-    axes[0].legend(loc="best", fontsize=7)
-    axes[-1].set_xlabel(TIME_LABEL)
-    axes[0].set_title("Readings of Sec. V: wheel torques at the start")
-    fig.tight_layout()
-    return fig
+    """tau_R and tau_L of several runs over the first t_max seconds (the start the paper quotes);
+    sampled runs as steps, since their torques are held between samples."""
+    return _runs_plot(runs, (("tau_R (N m)", "tau_R"), ("tau_L (N m)", "tau_L")),
+                      "Readings of Sec. V: wheel torques at the start", t_max, held=True)
 
 
 def readings_error_frames(sim, t_max=None):
