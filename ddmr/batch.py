@@ -47,7 +47,8 @@ from . import dynamics as dyn
 from . import kinematics as kin
 from . import point_a_control as pac
 from .parameters import TABLE_I, RobotParameters
-from .simulate import STATE_LIMIT, STATE_NAMES, check_reference, paper_reference, settle_margin
+from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
+from .simulate import STATE_LIMIT, STATE_NAMES, check_reference, settle_margin
 from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, v, x, y
 
 #: The fields of RobotParameters, in the order the generated functions take them.
@@ -407,8 +408,8 @@ def settling_time(result):
 # --- the integrator -------------------------------------------------------------------------------
 
 def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=paper_reference,
-                   t_final=10.0, step=STEP, output_step=OUTPUT_STEP, method=METHOD,
-                   pose0=(0.0, 0.0, 0.0), velocity0=(0.0, 0.0), reference_pose0=(0.0, 0.0, 0.0),
+                   t_final=T_FINAL, step=STEP, output_step=OUTPUT_STEP, method=METHOD,
+                   pose0=POSE0, velocity0=VELOCITY0, reference_pose0=REFERENCE_POSE0,
                    plant_point="C", law="corrected", error_pose="corrected", torque_limit=None,
                    disturbance=None, n_runs=None, record=RECORDABLE, state_limit=STATE_LIMIT):
     """Integrate many closed loops from t = 0 to t_final with an explicit Runge-Kutta method at a fixed step.

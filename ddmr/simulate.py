@@ -37,6 +37,7 @@ from . import control as ctl
 from . import dynamics as dyn
 from . import kinematics as kin
 from .parameters import TABLE_I, RobotParameters
+from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
 from .symbols import omega, phi, substitutions, tau_L, tau_R, v, x, y
 
 #: The integrated state, in this order: the tracked point's pose, nu, wheel angles, reference pose.
@@ -70,15 +71,6 @@ SETTLE_HEADING = 0.02
 
 class SimulationError(RuntimeError):
     """A run that blew up (a state non-finite or absurdly large) or that the integrator gave up."""
-
-
-def paper_reference(t):
-    """The reference of Sec. V: (v_r, omega_r, v_r', omega_r') = (2, 2 + sin t, 0, cos t).
-
-    Units m/s, rad/s, m/s^2, rad/s^2 (Sec. V gives none; erratum E39).  Any callable
-    t -> (v_r, omega_r, v_r', omega_r') can be used as a reference.
-    """
-    return 2.0, 2.0 + math.sin(t), 0.0, math.cos(t)
 
 
 # --- validation ------------------------------------------------------------------------------
@@ -334,8 +326,8 @@ def _describe(t, s, what):
     return f"run stopped at t = {t:.6g} s: {what} (largest state {name} = {value:.6g})"
 
 
-def simulate(params=TABLE_I, reference=paper_reference, t_final=10.0, pose0=(0.0, 0.0, 0.0),
-             velocity0=(0.0, 0.0), reference_pose0=(0.0, 0.0, 0.0), plant_point="C",
+def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=POSE0,
+             velocity0=VELOCITY0, reference_pose0=REFERENCE_POSE0, plant_point="C",
              law="corrected", error_pose="corrected", rtol=RTOL, atol=ATOL, max_step=math.inf,
              t_eval=None, state_limit=STATE_LIMIT):
     """Integrate the closed loop from t = 0 to t_final; return a Simulation.
@@ -411,9 +403,9 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=10.0, pose0=(0.0
     return _make(t_eval, states, signals, params, reference, settings, sol.sol)
 
 
-def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=10.0, step=1e-3,
-                     derivative="backward", pose0=(0.0, 0.0, 0.0), velocity0=(0.0, 0.0),
-                     reference_pose0=(0.0, 0.0, 0.0), plant_point="C", law="corrected",
+def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, step=1e-3,
+                     derivative="backward", pose0=POSE0, velocity0=VELOCITY0,
+                     reference_pose0=REFERENCE_POSE0, plant_point="C", law="corrected",
                      error_pose="corrected", state_limit=STATE_LIMIT):
     """A fixed-step, sampled-data reading of Sec. V (erratum E38): return a Simulation.
 
@@ -702,7 +694,9 @@ def rounded_key_numbers(numbers_, digits=6):
 #: simulate_sampled; "kwargs" for it; velocity0="reference" means (v_r(0), omega_r(0)).
 READINGS = {
     "main": dict(kind="simulate", kwargs={},
-                 label="main: at rest, (14) and (27) corrected, point C"),
+                 label="main: phi_r(0) = -1, at rest, (14) and (27) corrected, point C"),
+    "equal_headings": dict(kind="simulate", kwargs={"reference_pose0": POSE0},
+                           label="reference starts on the robot, phi_r(0) = 0"),
     "reference_velocity": dict(kind="simulate", kwargs={"velocity0": "reference"},
                                label="robot starts at the reference velocity"),
     "printed_14": dict(kind="simulate", kwargs={"error_pose": "printed"},
@@ -720,7 +714,7 @@ READINGS = {
 }
 
 
-def run_reading(name, params=TABLE_I, reference=paper_reference, t_final=10.0):
+def run_reading(name, params=TABLE_I, reference=paper_reference, t_final=T_FINAL):
     """Run the reading READINGS[name] of the paper's scenario; return its Simulation."""
     _choice("name", name, tuple(READINGS))
     spec = READINGS[name]

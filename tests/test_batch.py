@@ -13,6 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from ddmr import TABLE_I, batch, control, dynamics, simulate
+from ddmr.scenario import REFERENCE_POSE0
 from ddmr.simulate import STATE_NAMES, paper_reference
 
 MISMATCHED = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02)
@@ -66,7 +67,7 @@ def scalar_closed_loop(plant, controller, t_final, torque_limit=math.inf, distur
                 vr * math.cos(pr), vr * math.sin(pr), wr]
 
     times = np.linspace(0.0, t_final, 26)
-    sol = solve_ivp(rhs, (0, t_final), np.zeros(10), method="DOP853", rtol=1e-11, atol=1e-12,
+    sol = solve_ivp(rhs, (0, t_final), [0.0] * 7 + list(REFERENCE_POSE0), method="DOP853", rtol=1e-11, atol=1e-12,
                     t_eval=times)
     return times, sol.y
 

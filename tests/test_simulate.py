@@ -99,10 +99,12 @@ def test_sampled_blow_up_names_time_and_state():
 
 # --- the closed loop ---------------------------------------------------------------------------
 
-def test_start_at_rest_matches_hand_evaluation(main):
-    """At t = 0: q_e = 0, nu = 0, so (27) gives u = ((k1 + k3) v_r, (k2 + k4) omega_r + omega_r'),
-    and (10) at rest gives tau_R + tau_L = R (m + 2 I_w / R^2) u1,
-    tau_R - tau_L = (R / L) (I_C + 2 I_w L^2 / R^2) u2 (evaluated here by hand, not by ddmr)."""
+def test_start_at_rest_matches_hand_evaluation():
+    """Started on the reference (the equal-headings reading), at t = 0: q_e = 0, nu = 0, so (27)
+    gives u = ((k1 + k3) v_r, (k2 + k4) omega_r + omega_r'), and (10) at rest gives
+    tau_R + tau_L = R (m + 2 I_w / R^2) u1, tau_R - tau_L = (R / L) (I_C + 2 I_w L^2 / R^2) u2
+    (evaluated here by hand, not by ddmr)."""
+    main = simulate(t_final=0.01, reference_pose0=(0.0, 0.0, 0.0))
     p = TABLE_I
     v_r, omega_r, _, omega_r_dot = paper_reference(0.0)
     u1, u2 = (p.k1 + p.k3) * v_r, (p.k2 + p.k4) * omega_r + omega_r_dot
@@ -118,7 +120,9 @@ def test_start_at_rest_matches_hand_evaluation(main):
 def test_lyapunov_V2_never_increases(main):
     """(28): V2' = -k1 x_e^2 - k2 sin^2 phi_e - k3 e4^2 - k4 e5^2 <= 0 along the corrected run."""
     V2 = (main.x_e**2 + main.y_e**2) / 2 + 1 - np.cos(main.phi_e) + (main.e4**2 + main.e5**2) / 2
-    assert V2[0] == pytest.approx(4.0)
+    # at t = 0: q_e = (0, 0, -1), e4 = v_r cos(-1), e5 = k2 sin(-1) + omega_r(0) (by hand)
+    e4, e5 = 2 * math.cos(1.0), -TABLE_I.k2 * math.sin(1.0) + 2.0
+    assert V2[0] == pytest.approx(1 - math.cos(1.0) + (e4**2 + e5**2) / 2, rel=1e-12)
     assert np.all(np.diff(V2) <= 1e-10)
     # and V2' matches (28) (central differences on the 1 ms grid)
     p = TABLE_I
@@ -141,7 +145,7 @@ def test_unicycle_kinematics_and_reference(short):
     y_dot = np.gradient(short.y, short.t, edge_order=2)
     assert np.max(np.abs(x_dot - short.v * np.cos(short.phi))[2:-2]) < 1e-4
     assert np.max(np.abs(y_dot - short.v * np.sin(short.phi))[2:-2]) < 1e-4
-    assert short.phi_r[-1] == pytest.approx(2.0 + (1 - math.cos(1.0)), rel=1e-9)  # int of 2 + sin t
+    assert short.phi_r[-1] == pytest.approx(2.0 - math.cos(1.0), rel=1e-9)  # 2 t - cos t at t = 1
     assert short.theta_R[-1] - short.theta_L[-1] == pytest.approx(
         2 * TABLE_I.L / TABLE_I.R * short.phi[-1], rel=1e-9)
 
