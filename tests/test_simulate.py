@@ -265,3 +265,16 @@ def test_vector_field_equals_the_composed_closed_loop_functions():
                 expected = (xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd)
                 got = field(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)
                 assert got == pytest.approx(expected, rel=1e-12, abs=1e-12)
+
+
+def test_main_scenario_gives_the_torques_sec_v_quotes(main):
+    """Erratum E44: with the reference heading starting at phi_r(0) = -1 (2t - cos t) and the robot
+    at rest at [0, 0, 0], the torques are Sec. V's: the left one 6.726 N m at t = 0, the right one
+    2.116 N m at 0.1 s, where it peaks; with both headings at 0 they are not."""
+    from ddmr.simulate import PAPER_QUOTES
+    tau_L0, tau_R01 = PAPER_QUOTES["tau_L_start"]["value"], PAPER_QUOTES["tau_R_after_0p1"]["value"]
+    assert main.tau_L[0] == pytest.approx(tau_L0, rel=1e-3)
+    i = int(np.argmax(main.tau_R[main.t <= 0.5]))
+    assert main.t[i] == pytest.approx(0.1, abs=2e-3) and main.tau_R[i] == pytest.approx(tau_R01, rel=1e-3)
+    old = simulate(t_final=0.2, reference_pose0=(0.0, 0.0, 0.0))
+    assert abs(old.tau_L[0] - tau_L0) > 1.0
