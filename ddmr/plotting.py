@@ -1,7 +1,9 @@
 """One figure style and one way to save figures, byte-identical on every run."""
 from __future__ import annotations
 
+import os
 import pathlib
+import tempfile
 
 import matplotlib
 import matplotlib.pyplot as plt
@@ -52,6 +54,21 @@ def save_figure(fig, name: str, directory=None) -> list[pathlib.Path]:
         fig.savefig(paths[0], format="svg", metadata={"Date": None, "Creator": None})
         fig.savefig(paths[1], format="png", metadata={"Software": None})
     return paths
+
+
+def write_text(path, text: str) -> pathlib.Path:
+    """Write `text` to `path` through a temporary file in the same folder, renamed into place, so
+    that an interrupt leaves either the old file or the new one, never half of one."""
+    path = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
 
 
 def close(fig) -> None:

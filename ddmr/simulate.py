@@ -36,6 +36,7 @@ from scipy.optimize import brentq, minimize_scalar
 from . import control as ctl
 from . import dynamics as dyn
 from . import kinematics as kin
+from .paper import PAPER_QUOTES
 from .parameters import TABLE_I, RobotParameters
 from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
 from .symbols import omega, phi, substitutions, tau_L, tau_R, v, x, y
@@ -54,6 +55,9 @@ DERIVATIVES = ("exact", "backward")
 #: method reaches tight tolerances in few steps, and its 7th-order dense output gives the
 #: signals between steps to about the same accuracy.
 METHOD = "DOP853"
+#: The methods simulate() accepts (solve_ivp's): others serve as independent checks
+#: (reproduce/04_numerical_trust.ipynb) and as the Simulink-defaults reading (ode45 is RK45's pair).
+METHODS = ("DOP853", "RK45", "Radau", "LSODA")
 RTOL = 1e-10
 ATOL = 1e-12
 #: Default output grid step (s): fine enough for the figures and for locating extrema.
@@ -67,6 +71,8 @@ PLANT_STEP = 1e-3
 #: below 0.02 rad, for the rest of the run.
 SETTLE_POSITION = 0.02
 SETTLE_HEADING = 0.02
+#: The window (s) in which key_numbers looks for the right torque's early peak (Sec. V, Fig. 8).
+PEAK_WINDOW = 0.5
 
 
 class SimulationError(RuntimeError):
@@ -286,6 +292,16 @@ class Simulation:
         """The states as an array of shape (len(t), 10), columns in STATE_NAMES order."""
         return np.column_stack([getattr(self, n) for n in STATE_NAMES])
 
+    @property
+    def v_d(self):
+        """The virtual control v_d of (18), from its velocity error: e4 = v_d - v (20)."""
+        return self.v + self.e4
+
+    @property
+    def omega_d(self):
+        """The virtual control omega_d of (18), from its velocity error: e5 = omega_d - omega (20)."""
+        return self.omega + self.e5
+
 
 def _signals(loop, reference, t, s):
     """The signals at time t and state s (a sequence in STATE_NAMES order)."""
@@ -329,7 +345,7 @@ def _describe(t, s, what):
 def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=POSE0,
              velocity0=VELOCITY0, reference_pose0=REFERENCE_POSE0, plant_point="C",
              law="corrected", error_pose="corrected", rtol=RTOL, atol=ATOL, max_step=math.inf,
-             t_eval=None, state_limit=STATE_LIMIT):
+             t_eval=None, state_limit=STATE_LIMIT, method=METHOD):
     """Integrate the closed loop from t = 0 to t_final; return a Simulation.
 
     params           RobotParameters (Table I by default): the robot and the gains k1..k4
@@ -340,9 +356,13 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
                      assumes; the main scenario); "A": the paper's (6)
     law              "corrected" or "printed" (27) (erratum E33); error_pose: "corrected" or
                      "printed" (14) (erratum E22)
-    rtol, atol, max_step  solve_ivp's (method DOP853; see METHOD)
-    t_eval           output times (increasing, in [0, t_final]); default a grid of step OUTPUT_STEP
+    rtol, atol, max_step  solve_ivp's
+    t_eval           output times (increasing, in [0, t_final]); default a grid of step OUTPUT_STEP;
+                     "steps": the integrator's own steps, with no dense output kept, so the run
+                     is what a plot of the solver's output shows (extremes are not refined,
+                     evaluate() interpolates linearly: a reading of Sec. V, see ddmr.reproduction)
     state_limit      a state beyond this magnitude stops the run with SimulationError
+    method           one of METHODS (solve_ivp's name); DOP853 by default (see METHOD)
 
     Wheel angles start at 0.  Bad input raises ValueError naming the argument; a run that blows
     up raises SimulationError saying when and which state.
@@ -353,10 +373,12 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
     if isinstance(max_step, bool) or not isinstance(max_step, numbers.Real) or not max_step > 0:
         raise ValueError(f"max_step must be a number > 0, got {max_step!r}")
     state_limit = _positive("state_limit", state_limit)
+    _choice("method", method, METHODS)
     t_final = float(t_final)
+    steps = isinstance(t_eval, str) and t_eval == "steps"
     if t_eval is None:
         t_eval = np.linspace(0.0, t_final, int(round(t_final / OUTPUT_STEP)) + 1)
-    else:
+    elif not steps:
         t_eval = np.asarray(t_eval, dtype=float)
         if t_eval.ndim != 1 or t_eval.size < 2 or not np.all(np.isfinite(t_eval)) \
                 or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_final:
@@ -386,33 +408,36 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
     too_large.terminal = True
 
     s0 = (*pose0, *velocity0, 0.0, 0.0, *reference_pose0)
-    sol = solve_ivp(rhs, (0.0, t_final), s0, method=METHOD, rtol=rtol, atol=atol, max_step=max_step,
-                    dense_output=True, events=too_large)
+    sol = solve_ivp(rhs, (0.0, t_final), s0, method=method, rtol=rtol, atol=atol, max_step=max_step,
+                    dense_output=not steps, events=too_large)
     if sol.status == 1:
         t_end, s_end = sol.t_events[0][0], sol.y_events[0][0]
         raise SimulationError(_describe(t_end, s_end, f"a state exceeded state_limit = {state_limit:g}"))
     if sol.status != 0:
         raise SimulationError(_describe(sol.t[-1], sol.y[:, -1], f"the integrator stopped: {sol.message}"))
 
-    states = sol.sol(t_eval)
+    if steps:
+        t_eval, states = sol.t, sol.y
+    else:
+        states = sol.sol(t_eval)
     signals = _signals_on_grid(loop, reference, t_eval, states)
-    settings = dict(kind="continuous", plant_point=plant_point, law=law, error_pose=error_pose,
-                    pose0=pose0, velocity0=velocity0, reference_pose0=reference_pose0,
-                    t_final=t_final, method=METHOD, rtol=rtol, atol=atol, max_step=float(max_step),
-                    n_rhs=int(sol.nfev))
-    return _make(t_eval, states, signals, params, reference, settings, sol.sol)
+    settings = dict(kind="steps" if steps else "continuous", plant_point=plant_point, law=law,
+                    error_pose=error_pose, pose0=pose0, velocity0=velocity0,
+                    reference_pose0=reference_pose0, t_final=t_final, method=method, rtol=rtol,
+                    atol=atol, max_step=float(max_step), n_rhs=int(sol.nfev))
+    return _make(t_eval, states, signals, params, reference, settings, None if steps else sol.sol)
 
 
 def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, step=1e-3,
                      derivative="backward", pose0=POSE0, velocity0=VELOCITY0,
                      reference_pose0=REFERENCE_POSE0, plant_point="C", law="corrected",
-                     error_pose="corrected", state_limit=STATE_LIMIT):
+                     error_pose="corrected", state_limit=STATE_LIMIT, plant_step=PLANT_STEP):
     """A fixed-step, sampled-data reading of Sec. V (erratum E38): return a Simulation.
 
     At each sample t_k = k step the controller measures the state and computes
     u = (26) and tau = (11); tau is held until t_{k+1} (zero-order hold), and the plant and
     the reference are integrated over the sample with classical RK4 substeps of at most
-    PLANT_STEP.  derivative="exact": (26) with q_e' from (15), i.e. the law (27) as ddmr builds
+    plant_step (PLANT_STEP by default).  derivative="exact": (26) with q_e' from (15), i.e. the law (27) as ddmr builds
     it, only sampled; "backward": q_e' = (q_e(t_k) - q_e(t_{k-1})) / step, the "finite
     difference time approximation" of Sec. V, with q_e' = 0 at the first sample (no previous
     sample; what Simulink's Derivative block outputs).  The quantity differenced is the error
@@ -430,7 +455,8 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
         raise ValueError(f"step must divide t_final = {t_final!r}, got {step!r}")
     loop = closed_loop(params, plant_point, law, error_pose)
     fd_law = _numeric_finite_difference_law(params, law)
-    substeps = max(1, math.ceil(step / PLANT_STEP - 1e-9))
+    plant_step = _positive("plant_step", plant_step)
+    substeps = max(1, math.ceil(step / plant_step - 1e-9))
     h = step / substeps
     rates, ref_rates, nu_dot = loop.rates, loop.reference_rates, loop.nu_dot
 
@@ -512,19 +538,22 @@ def grid_extreme(t, values):
     return float(t[i]), float(values[i])
 
 
-def signed_extreme(sim, name):
+def signed_extreme(sim, name, t_max=None, sign=None):
     """(t, value) where |signal `name`| is largest: the grid maximum, refined on the dense output.
 
-    A sampled run is not refined (its grid is its sample grid).
+    t_max: look only at t <= t_max; sign=1: the largest value instead of the largest magnitude.
+    A sampled or plotted run (no dense output) is not refined: its grid is what it has.
     """
-    grid = getattr(sim, name)
-    i = int(np.argmax(np.abs(grid)))
+    keep = sim.t <= (np.inf if t_max is None else t_max)
+    grid = getattr(sim, name)[keep]
+    size = (lambda val: val) if sign == 1 else abs
+    i = int(np.argmax(size(grid)))
     if sim.solution is None:
         return float(sim.t[i]), float(grid[i])
-    lo, hi = sim.t[max(i - 1, 0)], sim.t[min(i + 1, len(sim.t) - 1)]
-    res = minimize_scalar(lambda t: -abs(_signal_at(sim, name, t)), bounds=(lo, hi), method="bounded",
+    lo, hi = sim.t[max(i - 1, 0)], sim.t[min(i + 1, len(grid) - 1)]
+    res = minimize_scalar(lambda t: -size(_signal_at(sim, name, t)), bounds=(lo, hi), method="bounded",
                           options={"xatol": 1e-10})
-    if abs(_signal_at(sim, name, res.x)) >= abs(grid[i]):
+    if size(_signal_at(sim, name, res.x)) >= size(grid[i]):
         return float(res.x), _signal_at(sim, name, res.x)
     return float(sim.t[i]), float(grid[i])
 
@@ -558,38 +587,6 @@ def settle_time(sim, position=SETTLE_POSITION, heading=SETTLE_HEADING):
                         xtol=1e-12))
 
 
-#: The numbers Sec. V quotes, typed once (the thing under test).  Each: value, unit, the key of
-#: key_numbers() it is compared with (for the errors: the signed extreme, as the paper quotes
-#: signed values), and where in Sec. V it is quoted (paraphrased: the paper's sentences are not
-#: copied into the project).
-PAPER_QUOTES = {
-    "pose_agreement_time": dict(
-        value=1.8, unit="s", key="settle_time",
-        source="Sec. V, fourth paragraph (Fig. 4): position and orientation agree with the "
-               "reference within 1.8 s"),
-    "error_convergence_time": dict(
-        value=2.0, unit="s", key="settle_time",
-        source="Sec. V, last paragraph (Fig. 9): the tracking errors reach zero after 2 s"),
-    "max_x_error": dict(
-        value=-0.097, unit="m", key="extreme_x_e",
-        source="Sec. V, last paragraph (Fig. 9): largest position error, x component, -0.097 m"),
-    "max_y_error": dict(
-        value=-0.278, unit="m", key="extreme_y_e",
-        source="Sec. V, last paragraph (Fig. 9): largest position error, y component, -0.278 m"),
-    "max_phi_error": dict(
-        value=1.0, unit="rad", key="extreme_phi_e",
-        source="Sec. V, last paragraph (Fig. 9): largest orientation error, 1 rad"),
-    "tau_R_start": dict(
-        value=0.0, unit="N m", key="tau_R_0",
-        source="Sec. V, fifth paragraph (Fig. 8): the right torque starts from 0"),
-    "tau_R_after_0p1": dict(
-        value=2.116, unit="N m", key="tau_R_0p1",
-        source="Sec. V, fifth paragraph (Fig. 8): the right torque reaches 2.116 N m at 0.1 s"),
-    "tau_L_start": dict(
-        value=6.726, unit="N m", key="tau_L_0",
-        source="Sec. V, fifth paragraph (Fig. 8): the left torque falls from 6.726 N m at the start"),
-}
-
 #: Definitions and units of key_numbers(); the paper's value comes from PAPER_QUOTES.
 KEY_DEFINITIONS = {
     "tau_R_0": ("N m", "right wheel torque (11) at t = 0"),
@@ -604,8 +601,15 @@ KEY_DEFINITIONS = {
     "extreme_x_e": ("m", "x_e (14) where |x_e| is largest, with its sign"),
     "extreme_y_e": ("m", "y_e (14) where |y_e| is largest, with its sign"),
     "extreme_phi_e": ("rad", "phi_e (14) where |phi_e| is largest, with its sign"),
+    "extreme_x_e_time": ("s", "the time of extreme_x_e"),
+    "extreme_y_e_time": ("s", "the time of extreme_y_e"),
+    "extreme_phi_e_time": ("s", "the time of extreme_phi_e"),
+    "tau_R_peak": ("N m", "largest right wheel torque (11) over the first 0.5 s"),
+    "tau_R_peak_time": ("s", "the time of tau_R_peak"),
     "settle_time": ("s", "time after which sqrt(x_e^2 + y_e^2) < 0.02 m and |phi_e| < 0.02 rad "
                          "for the rest of the run (null: not settled by the end)"),
+    "settle_time_1cm": ("s", "as settle_time, with 0.01 m and 0.01 rad"),
+    "settle_time_5mm": ("s", "as settle_time, with 0.005 m and 0.005 rad"),
     "final_abs_x_e": ("m", "|x_e| at the end of the run"),
     "final_abs_y_e": ("m", "|y_e| at the end of the run"),
     "final_abs_phi_e": ("rad", "|phi_e| at the end of the run"),
@@ -638,11 +642,16 @@ def key_numbers(sim):
     values["u1_0"] = _signal_at(sim, "u1", 0.0)
     values["u2_0"] = _signal_at(sim, "u2", 0.0)
     for name in ("x_e", "y_e", "phi_e"):
-        _, extreme = signed_extreme(sim, name)
+        when, extreme = signed_extreme(sim, name)
         values[f"max_abs_{name}"] = abs(extreme)
         values[f"extreme_{name}"] = extreme
+        values[f"extreme_{name}_time"] = when
         values[f"final_abs_{name}"] = abs(float(getattr(sim, name)[-1]))
+    values["tau_R_peak_time"], values["tau_R_peak"] = signed_extreme(sim, "tau_R", t_max=PEAK_WINDOW,
+                                                                     sign=1)
     values["settle_time"] = settle_time(sim)
+    values["settle_time_1cm"] = settle_time(sim, 0.01, 0.01)
+    values["settle_time_5mm"] = settle_time(sim, 0.005, 0.005)
     return {key: {"value": values[key], "unit": unit, "definition": definition,
                   "paper_value": paper_value(key)}
             for key, (unit, definition) in KEY_DEFINITIONS.items()}
@@ -681,182 +690,13 @@ def format_significant(value, digits=4):
     return "0" if value == 0 else f"{value:#.{digits}g}".rstrip(".")
 
 
-def rounded_key_numbers(numbers_, digits=6):
+#: Significant figures of the key numbers as published in figures/key_numbers.json (each digit
+#: survives a 100-fold tightening of the tolerances and a second integrator: reproduce/04).
+KEY_NUMBER_DIGITS = 6
+
+
+def rounded_key_numbers(numbers_, digits=KEY_NUMBER_DIGITS):
     """key_numbers() with values and paper values rounded by round_significant()."""
     return {key: {**entry, "value": round_significant(entry["value"], digits),
                   "paper_value": round_significant(entry["paper_value"], digits)}
             for key, entry in numbers_.items()}
-
-
-# --- the readings Sec. V leaves open --------------------------------------------------------
-
-#: Readings of Sec. V, each a description and how to run it.  "kind": simulate or
-#: simulate_sampled; "kwargs" for it; velocity0="reference" means (v_r(0), omega_r(0)).
-READINGS = {
-    "main": dict(kind="simulate", kwargs={},
-                 label="main: phi_r(0) = -1, at rest, (14) and (27) corrected, point C"),
-    "equal_headings": dict(kind="simulate", kwargs={"reference_pose0": POSE0},
-                           label="reference starts on the robot, phi_r(0) = 0"),
-    "reference_velocity": dict(kind="simulate", kwargs={"velocity0": "reference"},
-                               label="robot starts at the reference velocity"),
-    "printed_14": dict(kind="simulate", kwargs={"error_pose": "printed"},
-                       label="printed (14) (E22)"),
-    "printed_27": dict(kind="simulate", kwargs={"law": "printed"},
-                       label="printed (27) (E33)"),
-    "point_A": dict(kind="simulate", kwargs={"plant_point": "A"},
-                    label="point-A kinematics (6) in the plant"),
-    "sampled_1e-3": dict(kind="sampled", kwargs={"step": 1e-3, "derivative": "exact"},
-                         label="sampled 1 ms, exact q_e'"),
-    "fd_1e-3": dict(kind="sampled", kwargs={"step": 1e-3, "derivative": "backward"},
-                    label="backward difference, 1 ms"),
-    "fd_1e-2": dict(kind="sampled", kwargs={"step": 1e-2, "derivative": "backward"},
-                    label="backward difference, 10 ms"),
-}
-
-
-def run_reading(name, params=TABLE_I, reference=paper_reference, t_final=T_FINAL):
-    """Run the reading READINGS[name] of the paper's scenario; return its Simulation."""
-    _choice("name", name, tuple(READINGS))
-    spec = READINGS[name]
-    kwargs = dict(spec["kwargs"])
-    if kwargs.get("velocity0") == "reference":
-        kwargs["velocity0"] = check_reference(reference, 0.0)[:2]
-    run = simulate if spec["kind"] == "simulate" else simulate_sampled
-    return run(params=params, reference=reference, t_final=t_final, **kwargs)
-
-
-#: Frames and signs in which the tracking error can be plotted (E41): name -> function of a
-#: Simulation giving (error in x, in y, in phi) arrays.
-ERROR_VIEWS = {
-    "robot frame, q_r - q": lambda s: (s.x_e, s.y_e, s.phi_e),
-    "robot frame, q - q_r": lambda s: (-s.x_e, -s.y_e, -s.phi_e),
-    "global frame, q_r - q": lambda s: (s.x_r - s.x, s.y_r - s.y, s.phi_r - s.phi),
-    "global frame, q - q_r": lambda s: (s.x - s.x_r, s.y - s.y_r, s.phi - s.phi_r),
-}
-
-
-def reading_numbers(sim):
-    """Numbers of one reading compared with the quotes: key_numbers() values, plus the signed
-    error extremes in every ERROR_VIEWS view ({"view name": (x, y, phi) extremes})."""
-    numbers_ = {k: e["value"] for k, e in key_numbers(sim).items()}
-    views = {}
-    for view, errors in ERROR_VIEWS.items():
-        if view == "robot frame, q_r - q":
-            views[view] = tuple(numbers_[f"extreme_{n}"] for n in ("x_e", "y_e", "phi_e"))
-        else:
-            views[view] = tuple(grid_extreme(sim.t, e)[1] for e in errors(sim))
-    return {"key": numbers_, "views": views}
-
-
-# --- the paper-versus-reproduction table ----------------------------------------------------
-
-#: The verdict rule, applied by verdict(): relative difference |ours - paper| / |paper|.
-REPRODUCED_WITHIN = 0.05
-#: "Same order of magnitude": ours / paper within a factor sqrt(10) (half a decade) either way.
-ORDER_OF_MAGNITUDE = math.sqrt(10.0)
-#: A quoted 0 is matched only by a value this small (in the quote's unit).
-ZERO_TOLERANCE = 1e-3
-
-VERDICT_RULE = (
-    f"reproduced: within {REPRODUCED_WITHIN:.0%} of the paper's value (a quoted 0: within "
-    f"{ZERO_TOLERANCE:g} of 0); partly: same sign and within a factor sqrt(10) (the same order of "
-    f"magnitude); otherwise not reproduced.")
-
-
-def verdict(ours, paper):
-    """(verdict, relative difference or None) by VERDICT_RULE."""
-    if ours is None:
-        return "not reproduced", None
-    if paper == 0:
-        return ("reproduced" if abs(ours) <= ZERO_TOLERANCE else "not reproduced"), None
-    rel = abs(ours - paper) / abs(paper)
-    if rel <= REPRODUCED_WITHIN:
-        return "reproduced", rel
-    if ours * paper > 0 and 1 / ORDER_OF_MAGNITUDE <= ours / paper <= ORDER_OF_MAGNITUDE:
-        return "partly", rel
-    return "not reproduced", rel
-
-
-def _candidates(quote, readings):
-    """(label, value) candidates for one quote: each reading changes one thing from the main
-    scenario, so the error views (frame and sign) are applied to the main scenario, and the other
-    readings are taken in the main view (robot frame, q_r - q)."""
-    out = []
-    key = quote["key"]
-    index = ("extreme_x_e", "extreme_y_e", "extreme_phi_e").index(key) if key.startswith("extreme_") \
-        else None
-    for name, numbers_ in readings.items():
-        label = READINGS[name]["label"] if name in READINGS else name
-        if index is not None and name == "main":
-            out += [(f"main; {view}", extremes[index]) for view, extremes in numbers_["views"].items()]
-        else:
-            out.append((label, numbers_["key"][key]))
-    return out
-
-
-def _distance(value, paper):
-    if value is None:
-        return math.inf
-    return abs(value - paper) / (abs(paper) if paper else 1.0)
-
-
-def _reason(ours, paper, verdict_, rel):
-    """Why a row got its verdict, from the numbers (no '|': the text goes into a markdown table)."""
-    if ours is None:
-        return "the run does not settle by its end"
-    if paper == 0:
-        return f"a quoted 0 needs abs(ours) <= {ZERO_TOLERANCE:g}; ours is {format_significant(ours)}"
-    if ours * paper < 0:
-        return (f"opposite sign; the magnitudes differ by {abs(abs(ours) - abs(paper)) / abs(paper):.0%}")
-    if verdict_ == "reproduced":
-        return f"within {rel:.0%}"
-    return f"{'larger' if abs(ours) > abs(paper) else 'smaller'} by {rel:.0%}"
-
-
-def comparison_rows(readings):
-    """One row per PAPER_QUOTES entry, from reading_numbers() of each reading (with "main").
-
-    Row: quote, paper, ours (main scenario), difference, verdict and relative difference,
-    closest reading and its value and verdict, reason (generated from these).
-    """
-    main = readings["main"]
-    rows = []
-    for name, quote in PAPER_QUOTES.items():
-        key, paper = quote["key"], quote["value"]
-        ours = main["key"][key]
-        verdict_, rel = verdict(ours, paper)
-        label, value = min(_candidates(quote, readings), key=lambda c: _distance(c[1], paper))
-        closest_verdict, _ = verdict(value, paper)
-        reason = _reason(ours, paper, verdict_, rel)
-        if verdict_ != "reproduced":
-            reason += ("; reproduced by the reading: " + label if closest_verdict == "reproduced"
-                       else "; no reading reproduces it")
-        rows.append(dict(quote=name, unit=quote["unit"], key=key, paper=paper, ours=ours,
-                         difference=None if ours is None else ours - paper, verdict=verdict_,
-                         relative=rel, closest=label, closest_value=value,
-                         closest_verdict=closest_verdict, reason=reason))
-    return rows
-
-
-QUOTE_TITLES = {
-    "pose_agreement_time": "pose agrees with the reference (Fig. 4)",
-    "error_convergence_time": "tracking errors converge (Fig. 9)",
-    "max_x_error": "maximum x error (Fig. 9)",
-    "max_y_error": "maximum y error (Fig. 9)",
-    "max_phi_error": "maximum orientation error (Fig. 9)",
-    "tau_R_start": "right torque at the start (Fig. 8)",
-    "tau_R_after_0p1": "right torque at 0.1 s (Fig. 8)",
-    "tau_L_start": "left torque at the start (Fig. 8)",
-}
-
-
-def markdown_table(rows):
-    """The comparison as a markdown table (values at 4 significant figures)."""
-    lines = ["| quoted number | unit | paper | ours | ours - paper | verdict | closest reading "
-             "(value) | reason |",
-             "| --- | --- | ---: | ---: | ---: | --- | --- | --- |"]
-    for r in rows:
-        lines.append(f"| {QUOTE_TITLES[r['quote']]} | {r['unit']} | {r['paper']:g} | {format_significant(r['ours'])} "
-                     f"| {format_significant(r['difference'])} | {r['verdict']} | {r['closest']} "
-                     f"({format_significant(r['closest_value'])}) | {r['reason']} |")
-    return "\n".join(lines) + "\n"

@@ -54,6 +54,40 @@ def test_every_main_figure_has_a_function():
 def test_readings_figures(runs):
     main, printed, sampled = runs
     named = {"main": main, "printed (27)": printed, "sampled": sampled}
-    _check(figures.readings_errors(named), 3)
-    _check(figures.readings_torques(named, t_max=0.3), 2)
+    _check(figures.readings_errors(named, "a group"), 3)
+    _check(figures.readings_torques(named, "a group", t_max=0.3), 2)
     _check(figures.readings_error_frames(main), 3)
+    titles = {figures.readings_errors(named, g).axes[0].get_title() for g in ("one", "two")}
+    assert len(titles) == 2                      # two groups are never given the same title
+    plt.close("all")
+
+
+def _quoted_marks(fig):
+    """(x, y) of the markers drawn in the quoted style."""
+    return [(tuple(line.get_xdata()), tuple(line.get_ydata())) for ax in fig.get_axes()
+            for line in ax.get_lines() if line.get_marker() == figures.QUOTED["marker"]]
+
+
+def test_quotes_are_marked_where_sec_v_puts_them(runs):
+    from ddmr.paper import PAPER_QUOTES
+    main = runs[0]
+    fig = figures.fig8_wheel_torques(main)
+    (times, values), = _quoted_marks(fig)
+    assert sorted(zip(times, values)) == sorted((q["time"], q["value"]) for q in PAPER_QUOTES.values()
+                                                if q["figure"] == 8)
+    plt.close(fig)
+    fig = figures.fig9_tracking_errors(main)
+    levels = [line.get_ydata()[0] for ax in fig.get_axes() for line in ax.get_lines()  # axhline
+              if list(line.get_xdata()) == [0, 1] and line.get_ydata()[0] == line.get_ydata()[-1]]
+    plt.close(fig)
+    assert PAPER_QUOTES["max_x_error"]["value"] in levels and PAPER_QUOTES["max_y_error"]["value"] in levels
+
+
+def test_transient_figures_stop_at_two_seconds(runs):
+    main = simulate(t_final=3.0)
+    for name, draw in figures.TRANSIENT_FIGURES.items():
+        fig = draw(main)
+        data_end = max(max(line.get_xdata()) for ax in fig.get_axes() for line in ax.get_lines()
+                       if len(line.get_xdata()) > 2)
+        assert data_end <= figures.TRANSIENT, name
+        plt.close(fig)

@@ -7,9 +7,10 @@ import sympy as sp
 
 from ddmr import TABLE_I
 from ddmr import control as ctl
-from ddmr.simulate import (PAPER_QUOTES, READINGS, SimulationError, XE_DOT, YE_DOT, PHIE_DOT,
-                           comparison_rows, finite_difference_law, key_numbers, paper_reference,
-                           round_significant, simulate, simulate_sampled, verdict)
+from ddmr.paper import PAPER_QUOTES
+from ddmr.simulate import (SimulationError, XE_DOT, YE_DOT, PHIE_DOT, finite_difference_law,
+                           key_numbers, paper_reference, round_significant, signed_extreme,
+                           simulate, simulate_sampled)
 
 
 @pytest.fixture(scope="module")
@@ -198,13 +199,50 @@ def test_key_numbers_have_the_issue_keys(main):
     numbers = key_numbers(main)
     for key in ("tau_R_0", "tau_L_0", "tau_R_0p1", "tau_L_0p1", "u1_0", "u2_0", "max_abs_x_e",
                 "max_abs_y_e", "max_abs_phi_e", "settle_time", "final_abs_x_e", "final_abs_y_e",
-                "final_abs_phi_e"):
+                "final_abs_phi_e", "extreme_x_e", "extreme_x_e_time", "extreme_y_e_time",
+                "extreme_phi_e_time", "settle_time_1cm", "settle_time_5mm", "tau_R_peak",
+                "tau_R_peak_time"):
         assert set(numbers[key]) == {"value", "unit", "definition", "paper_value"}
     assert numbers["max_abs_x_e"]["value"] >= np.max(np.abs(main.x_e))
     assert numbers["max_abs_x_e"]["value"] == pytest.approx(np.max(np.abs(main.x_e)), rel=1e-5)
     assert numbers["tau_L_0"]["paper_value"] == PAPER_QUOTES["tau_L_start"]["value"]
     assert numbers["max_abs_y_e"]["paper_value"] == abs(PAPER_QUOTES["max_y_error"]["value"])
     assert numbers["u1_0"]["paper_value"] is None
+    # the extremes' times are where the grid has them (within a grid step)
+    for name in ("x_e", "y_e", "phi_e"):
+        i = int(np.argmax(np.abs(getattr(main, name))))
+        assert abs(numbers[f"extreme_{name}_time"]["value"] - main.t[i]) <= 1e-3
+        assert numbers[f"extreme_{name}"]["value"] * getattr(main, name)[i] > 0    # the same sign
+    # tighter bands are entered later
+    assert (numbers["settle_time"]["value"] < numbers["settle_time_1cm"]["value"]
+            < numbers["settle_time_5mm"]["value"])
+
+
+def test_signed_extreme_window_and_sign():
+    run = simulate(t_final=1.0)
+    early = run.t <= 0.5
+    t_peak, peak = signed_extreme(run, "tau_R", t_max=0.5, sign=1)
+    assert peak >= np.max(run.tau_R[early]) and t_peak <= 0.5
+    assert peak == pytest.approx(np.max(run.tau_R[early]), rel=1e-6)
+    t_big, big = signed_extreme(run, "tau_L")              # largest magnitude: the start
+    assert t_big == 0.0 and big == run.tau_L[0]
+
+
+def test_simulate_other_methods_and_solver_steps():
+    ref = simulate(t_final=1.0)
+    radau = simulate(t_final=1.0, method="Radau")
+    assert np.max(np.abs(radau.x_e - ref.x_e)) < 1e-8
+    steps = simulate(t_final=1.0, method="RK45", rtol=1e-3, atol=1e-6, max_step=0.2, t_eval="steps")
+    assert steps.solution is None and steps.settings["kind"] == "steps"
+    assert 3 < len(steps.t) < 100 and steps.t[-1] == 1.0
+    with pytest.raises(ValueError, match="method"):
+        simulate(t_final=1.0, method="Euler")
+
+
+def test_virtual_controls_follow_20(short):
+    # (20): e4 = v_d - v, e5 = omega_d - omega; v_d of (18) by hand at t = 0 (x_e = 0, phi_e = -1)
+    assert short.v_d[0] == pytest.approx(2.0 * math.cos(-1.0), rel=1e-12)
+    assert short.omega_d[0] == pytest.approx(TABLE_I.k2 * math.sin(-1.0) + 2.0, rel=1e-12)
 
 
 def test_settle_time_is_the_last_exit(main):
@@ -214,26 +252,6 @@ def test_settle_time_is_the_last_exit(main):
     position = np.hypot(main.x_e, main.y_e)
     assert np.all((position[after] < 0.02) & (np.abs(main.phi_e[after]) < 0.02))
     assert np.any((position[before] >= 0.02) | (np.abs(main.phi_e[before]) >= 0.02))
-
-
-def test_verdict_rule():
-    assert verdict(1.04, 1.0)[0] == "reproduced"
-    assert verdict(1.5, 1.0)[0] == "partly"
-    assert verdict(-1.0, 1.0)[0] == "not reproduced"
-    assert verdict(0.0, 0.0)[0] == "reproduced"
-    assert verdict(1.0, 0.0)[0] == "not reproduced"
-    assert verdict(None, 2.0)[0] == "not reproduced"
-
-
-def test_comparison_rows_cover_every_quote():
-    fake = {"key": {q["key"]: q["value"] for q in PAPER_QUOTES.values()},
-            "views": {"robot frame, q_r - q": (-0.097, -0.278, 1.0)}}
-    rows = comparison_rows({"main": fake})
-    assert [r["quote"] for r in rows] == list(PAPER_QUOTES)
-    for r in rows:   # two quotes share settle_time: only the one the fake value equals is exact
-        assert (r["verdict"] == "reproduced") == (r["ours"] == r["paper"]), r["quote"]
-    assert sum(r["verdict"] == "reproduced" for r in rows) == len(rows) - 1
-    assert set(READINGS) >= {"main"}
 
 
 def test_round_significant():
@@ -268,10 +286,9 @@ def test_vector_field_equals_the_composed_closed_loop_functions():
 
 
 def test_main_scenario_gives_the_torques_sec_v_quotes(main):
-    """Erratum E44: with the reference heading starting at phi_r(0) = -1 (2t - cos t) and the robot
-    at rest at [0, 0, 0], the torques are Sec. V's: the left one 6.726 N m at t = 0, the right one
-    2.116 N m at 0.1 s, where it peaks; with both headings at 0 they are not."""
-    from ddmr.simulate import PAPER_QUOTES
+    """With the reference heading starting at phi_r(0) = -1 (2t - cos t) and the robot at rest at
+    [0, 0, 0], the torques are Sec. V's: the left one 6.726 N m at t = 0, the right one 2.116 N m
+    at 0.1 s, where it peaks; with both headings at 0 they are not."""
     tau_L0, tau_R01 = PAPER_QUOTES["tau_L_start"]["value"], PAPER_QUOTES["tau_R_after_0p1"]["value"]
     assert main.tau_L[0] == pytest.approx(tau_L0, rel=1e-3)
     i = int(np.argmax(main.tau_R[main.t <= 0.5]))
