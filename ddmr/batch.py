@@ -27,8 +27,9 @@ Method and step: the cost of a batch is the number of right-hand-side evaluation
 the cost of one, so the default is a high-order formula at a large step: the 12-stage, 8th-order
 Dormand-Prince formula (scipy's DOP853 tableau) at 0.02 s, 6000 stages for 10 s.  On the main
 scenario it agrees with ddmr.simulate's solve_ivp run (DOP853, rtol 1e-10) to better than 1e-7 in
-every state, inside the 1e-6 of issue 7; classical RK4 needs a 2.5 ms step (16000 stages) for
-3e-8 (tests/test_batch.py, extensions/01_batch_simulator.ipynb, which also checks both orders).
+every state, inside the 1e-6 of issue 7 (tests/test_batch.py, extensions/01_batch_simulator.ipynb,
+which also checks both orders); classical RK4 needs a 2.5 ms step (16000 stages) for about 2e-8
+(measured once; tests/test_batch.py checks it against DOP853 to 1e-6 over 1 s).
 Parameter-only coefficients of (10) and (11) are evaluated once per batch, not at every stage.
 """
 from __future__ import annotations
