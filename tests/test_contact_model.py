@@ -1,0 +1,159 @@
+"""ddmr.contact_model: the MJCF model from the parameters, reading MuJoCo's state, the
+first-order convergence to the no-slip model, the tip-over limit, bad input."""
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from ddmr import TABLE_I
+from ddmr import contact_model as cm
+from ddmr.simulate import simulate, simulate_sampled
+
+#: A robot unlike Table I, so that a number typed into the MJCF instead of taken from the
+#: parameters shows up.
+OTHER = dataclasses.replace(TABLE_I, m_a=7.0, m_w=0.3, I_a=0.25, I_m=0.002, I_w=0.003, L=0.15,
+                            d=0.05, R=0.04)
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    """The first 0.5 s of the paper's scenario, ddmr's sampled loop (its defaults)."""
+    return simulate_sampled(step=1e-3, derivative="exact", t_final=0.5)
+
+
+def test_open_loop_converges_at_first_order(short_run):
+    """The same torques in MuJoCo and in the reduced model: with the step tied to the contact
+    time constant (tau = 2 dt), the deviation from the no-slip model is first order in tau, so
+    halving tau must halve it.  The tolerance comes from that law: the deviation at tau is
+    predicted from the one at 2 tau as half of it, to 10 %.  (Measured: 2.002.)"""
+    ddmr_xy = np.column_stack([short_run.x, short_run.y])
+    deviation = {}
+    for tau in (2e-4, 4e-4):
+        states = cm.open_loop(short_run, cm.ContactSettings(time_constant=tau, timestep=tau / 2))
+        deviation[tau] = np.hypot(*(states[:, :2] - ddmr_xy).T).max()
+    predicted = deviation[4e-4] / 2
+    assert abs(deviation[2e-4] - predicted) < 0.1 * predicted, deviation
+    travelled = np.hypot(np.diff(short_run.x), np.diff(short_run.y)).sum()
+    assert travelled > 0.5 and deviation[2e-4] < 1e-3 * travelled  # it moved; the deviation is small
+
+
+def test_mjcf_takes_every_number_from_the_parameters():
+    """The compiled model's masses, inertias and geometry are the RobotParameters' (read back
+    from MuJoCo, for a robot unlike Table I)."""
+    p = OTHER
+    model = cm.build_model(p, cm.ContactSettings(height_A=0.01, caster_ahead=0.3))
+    base, right, left = (model.body(n) for n in ("base", "wheel_R", "wheel_L"))
+    assert base.mass[0] == p.m_a and right.mass[0] == left.mass[0] == p.m_w
+    assert np.allclose(base.inertia, [p.I_a / 2, p.I_a / 2, p.I_a])
+    assert np.allclose(right.inertia, [p.I_m, p.I_w, p.I_m]) and np.allclose(left.inertia, right.inertia)
+    assert np.allclose(base.ipos, [p.d, 0.0, 0.01 - p.R])        # A: d ahead of C, 1 cm up
+    assert np.allclose(right.pos, [0.0, -p.L, 0.0]) and np.allclose(left.pos, [0.0, p.L, 0.0])
+    assert model.geom("wheel_R").size[0] == p.R and model.body("base").pos[2] == p.R
+    assert math.isclose(sum(model.body_mass), p.m)
+    assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+
+
+def test_state_reading_matches_the_motion():
+    """v and omega read from MuJoCo agree with the finite differences of x, y, phi over one
+    step (semi-implicit Euler: q_{k+1} = q_k + h qvel_{k+1}), with the robot heading 3 rad, so
+    that reading the world-frame linear velocity in the body frame would fail; phi is continued
+    across +-pi."""
+    settings = cm.ContactSettings()
+    robot = cm.Robot(TABLE_I, settings, pose0=(0.5, -0.2, 3.0), velocity0=(1.0, 2.0))
+    x0, y0, phi0, v0, omega0 = robot.state()
+    assert (x0, y0) == (0.5, -0.2) and abs(phi0 - 3.0) < 1e-6
+    assert abs(v0 - 1.0) < 1e-9 and abs(omega0 - 2.0) < 1e-6
+    for _ in range(1000):  # 0.1 s at 2 rad/s: phi passes pi
+        before = robot.state()
+        robot.step(0.1, -0.05, settings.timestep)
+        after = robot.state()
+        h = settings.timestep
+        v_fd = ((after[0] - before[0]) * math.cos(after[2]) + (after[1] - before[1]) * math.sin(after[2])) / h
+        assert abs(v_fd - after[3]) < 1e-3 and abs((after[2] - before[2]) / h - after[4]) < 1e-3
+    assert after[2] > math.pi
+    (ground_R, surface_R, lateral_R), (ground_L, surface_L, lateral_L) = robot.wheel_speeds()
+    assert abs(ground_R - surface_R) < 1e-3 and abs(ground_L - surface_L) < 1e-3  # rolling
+    assert abs(lateral_R) < 1e-3 and abs(lateral_L) < 1e-3
+    assert abs(ground_R - ground_L - 2 * TABLE_I.L * after[4]) < 1e-3  # the right wheel outside
+
+
+@pytest.mark.parametrize("height_A", [0.0, TABLE_I.R])
+def test_tip_acceleration(height_A):
+    """Driving straight at 0.9 of tip_acceleration keeps the base level; at 1.1 the caster
+    lifts and the base tilts back (MuJoCo against the angular-momentum bound)."""
+    tilts = []
+    for fraction in (0.9, 1.1):
+        a = fraction * cm.tip_acceleration(TABLE_I, height_A)
+        tau = a * (TABLE_I.m * TABLE_I.R**2 + 2 * TABLE_I.I_w) / (2 * TABLE_I.R)  # (10), straight
+        robot = cm.Robot(TABLE_I, cm.ContactSettings(height_A=height_A))
+        robot.step(tau, tau, 0.05)
+        tilts.append(robot.tilt())
+    assert tilts[0] < 1e-5 and tilts[1] > 1e-3, tilts
+
+
+def test_traction_limit_and_loads():
+    """mu m g R / 2 (extensions/03); the caster takes m_a g d / caster_ahead of the weight."""
+    assert math.isclose(cm.traction_limit(TABLE_I, 0.8), 0.8 * 11.0 * cm.GRAVITY * 0.025 / 2)
+    wheel, caster = cm.wheel_loads(TABLE_I, cm.ContactSettings(caster_ahead=0.2))
+    assert math.isclose(caster, 10.0 * cm.GRAVITY * 0.04 / 0.2)
+    assert math.isclose(2 * wheel + caster, TABLE_I.m * cm.GRAVITY)
+    robot = cm.Robot(TABLE_I, cm.ContactSettings(caster_ahead=0.2))  # MuJoCo's loads at rest
+    loads = [n for n, _ in robot.wheel_forces()]
+    assert np.allclose(loads, wheel, rtol=1e-4), loads
+
+
+@pytest.mark.parametrize("change, name", [
+    ({"friction": -1.0}, "friction"), ({"friction": math.nan}, "friction"),
+    ({"time_constant": 1e-4}, "time_constant"), ({"timestep": 0.0}, "timestep"),
+    ({"height_A": -0.01}, "height_A"), ({"solimp": (0.9, 0.95)}, "solimp"),
+    ({"caster_ahead": "0.2"}, "caster_ahead"),
+])
+def test_bad_settings(change, name):
+    with pytest.raises(ValueError, match=name):
+        cm.ContactSettings(**change)
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="params"):
+        cm.build_mjcf({"m_a": 10.0})
+    with pytest.raises(ValueError, match="caster_radius"):
+        cm.build_mjcf(TABLE_I, cm.ContactSettings(caster_radius=0.05))
+    with pytest.raises(ValueError, match="friction"):
+        cm.traction_limit(TABLE_I, 0.0)
+    with pytest.raises(ValueError, match="like"):
+        cm.closed_loop_run(simulate(t_final=0.01))  # a continuous run, not a sampled one
+    with pytest.raises(ValueError, match="duration"):
+        cm.Robot(TABLE_I).step(0.0, 0.0, 1.5e-4)
+
+
+def test_unstable_simulation_is_an_error():
+    """MuJoCo resets a diverging simulation and goes on; here that is an error."""
+    robot = cm.Robot(TABLE_I)
+    with pytest.raises(cm.SimulationError, match="unstable"):
+        robot.step(1e30, -1e30, 0.01)
+
+
+def test_write_numbers(tmp_path):
+    path = tmp_path / "numbers.json"
+    cm.write_numbers({"b": {"value": 1.5, "unit": "s", "definition": "a time"}}, path)
+    assert json.loads(path.read_text()) == {"b": {"value": 1.5, "unit": "s", "definition": "a time"}}
+    assert [p.name for p in tmp_path.iterdir()] == ["numbers.json"]  # no temporary file left
+    with pytest.raises(ValueError, match="numbers"):
+        cm.write_numbers({"b": {"value": 1.5}}, path)
+
+
+def test_only_contact_model_imports_mujoco():
+    """Every other module of ddmr imports without MuJoCo."""
+    code = ("import pkgutil, importlib, sys, ddmr\n"
+            "names = [m.name for m in pkgutil.iter_modules(ddmr.__path__) if m.name != 'contact_model']\n"
+            "for n in names: importlib.import_module('ddmr.' + n)\n"
+            "assert 'mujoco' not in sys.modules, 'mujoco imported'\n"
+            "print(len(names))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert int(out.stdout) >= 10
