@@ -132,8 +132,9 @@ def test_bad_input():
         cm.Robot(TABLE_I).step(0.0, 0.0, 1.5e-4)
 
 
-def test_unstable_simulation_is_an_error():
+def test_unstable_simulation_is_an_error(tmp_path, monkeypatch):
     """MuJoCo resets a diverging simulation and goes on; here that is an error."""
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs its warning to MUJOCO_LOG.TXT in the working folder
     robot = cm.Robot(TABLE_I)
     with pytest.raises(cm.SimulationError, match="unstable"):
         robot.step(1e30, -1e30, 0.01)
