@@ -49,7 +49,8 @@ from . import kinematics as kin
 from . import point_a_control as pac
 from .parameters import TABLE_I, RobotParameters
 from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
-from .simulate import STATE_LIMIT, STATE_NAMES, check_reference, settle_margin
+from .simulate import (MAX_OUTPUT_POINTS, STATE_LIMIT, STATE_NAMES, check_reference, settle_margin,
+                       wrap_angle)
 from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, v, x, y
 
 #: The fields of RobotParameters, in the order the generated functions take them.
@@ -328,7 +329,9 @@ def _vector(name, value, size):
 
 
 def _disturbance_values(disturbance, t):
-    """disturbance(t) checked: two entries, each a number or a 1-D array, all finite."""
+    """disturbance(t) checked: two entries, each a number or a 1-D array, all finite.
+
+    Checked at t = 0 and, by _checked_disturbance, at every later call."""
     value = disturbance(t)
     try:
         pair = [np.asarray(component, dtype=float) for component in value]
@@ -340,6 +343,19 @@ def _disturbance_values(disturbance, t):
     for name, c in zip(("tau_dR", "tau_dL"), pair):
         _check_values(f"disturbance {name} at t = {t}", c)
     return pair
+
+
+def _checked_disturbance(disturbance):
+    """disturbance wrapped so that every call is checked like the first, with the same shapes."""
+    shapes = [np.shape(c) for c in _disturbance_values(disturbance, 0.0)]
+
+    def checked(t):
+        pair = _disturbance_values(disturbance, t)
+        if [np.shape(c) for c in pair] != shapes:
+            raise ValueError(f"disturbance changed shape at t = {t:g}: {[np.shape(c) for c in pair]} "
+                             f"instead of {shapes} at t = 0")
+        return pair
+    return checked
 
 
 # --- result -------------------------------------------------------------------------------------
@@ -489,10 +505,15 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                              f"got {disturbance!r}")
         named += [(f"disturbance(0)[{i}]", _column(f"disturbance(0)[{i}]", c))
                   for i, c in enumerate(_disturbance_values(disturbance, 0.0))]
+        disturbance_at = _checked_disturbance(disturbance)
     n = _batch_size(named, n_runs)
 
     # the grid: n_out output steps of k integration steps each
     t_final = float(t_final)
+    if t_final / output_step + 1 > MAX_OUTPUT_POINTS or t_final / step > 100 * MAX_OUTPUT_POINTS:
+        raise ValueError(f"t_final = {t_final:g} s at an output step of {output_step:g} s and a step of "
+                         f"{step:g} s makes too many points (at most MAX_OUTPUT_POINTS = "
+                         f"{MAX_OUTPUT_POINTS} outputs); shorten t_final or coarsen the steps")
     n_out = max(1, math.ceil(t_final / output_step - 1e-9))
     k = max(1, math.ceil(t_final / n_out / step - 1e-9))
     n_steps = n_out * k
@@ -524,14 +545,18 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         stage outputs and the applied torques."""
         xx, yy, ph, vv, om = robot[:5]
         x_r_, y_r_, phi_r_ = ref
-        v_r, om_r, v_r_dot, om_r_dot = reference(t)
+        value = reference(t)
+        if len(value) != 4:
+            raise ValueError(f"reference returned {len(value)} values at t = {t:g} instead of 4 "
+                             f"(v_r, omega_r, v_r', omega_r')")
+        v_r, om_r, v_r_dot, om_r_dot = value
         out = before(xx, yy, ph, vv, om, x_r_, y_r_, phi_r_, v_r, om_r, v_r_dot, om_r_dot, *args)
         tau_R_, tau_L_ = out[12], out[13]
         if limit is not None:
             tau_R_, tau_L_ = np.clip(tau_R_, -limit, limit), np.clip(tau_L_, -limit, limit)
         plant_R, plant_L = tau_R_, tau_L_
         if disturbance is not None:
-            d_R, d_L = disturbance(t)
+            d_R, d_L = disturbance_at(t)
             plant_R, plant_L = tau_R_ - d_R, tau_L_ - d_L
         v_dot, om_dot = nu_dot(vv, om, plant_R, plant_L, *plant_args)
         for i, row in enumerate((out[0], out[1], out[2], v_dot, om_dot, out[3], out[4])):
@@ -563,6 +588,8 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                 array[:, j] = tau_R_
             elif name == "tau_L":
                 array[:, j] = tau_L_
+            elif name == "phi_e":   # modulo 2 pi, as ddmr.simulate's (a whole turn is no error)
+                array[:, j] = wrap_angle(out[out_index[name]])
             else:
                 array[:, j] = out[out_index[name]]
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 
 # Fields that must be finite and > 0 (d is the one length allowed to be 0).
 _POSITIVE = ("m_a", "m_w", "I_a", "I_m", "I_w", "L", "R", "k1", "k2", "k3", "k4")
@@ -50,14 +51,28 @@ class RobotParameters:
     def __post_init__(self):
         for name in _POSITIVE + _NON_NEGATIVE:
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            # any real number (int, float, numpy's, Fraction) is stored as a float
+            if isinstance(value, bool) or not isinstance(value, numbers.Real):
                 raise ValueError(f"{name} must be a real number, got {value!r}")
+            try:
+                value = float(value)
+            except OverflowError:
+                raise ValueError(f"{name} must be finite, got {value!r}") from None
             if not math.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value!r}")
             if name in _POSITIVE and not value > 0:
                 raise ValueError(f"{name} must be > 0, got {value!r}")
             if name in _NON_NEGATIVE and not value >= 0:
                 raise ValueError(f"{name} must be >= 0, got {value!r}")
+            object.__setattr__(self, name, value)
+        for name in ("m", "I", "I_C"):   # the derived quantities the model is built from
+            try:
+                derived = getattr(self, name)
+            except OverflowError:
+                derived = math.inf
+            if not math.isfinite(derived):
+                raise ValueError(f"the derived {name} would overflow with these parameters "
+                                 f"({self.as_dict()!r})")
 
     @property
     def m(self) -> float:

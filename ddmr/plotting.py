@@ -8,8 +8,37 @@ import tempfile
 import matplotlib
 import matplotlib.pyplot as plt
 
-#: Where the reproduction writes its figures (the repository's figures/ folder).
-FIGURES_DIR = pathlib.Path(__file__).resolve().parent.parent / "figures"
+def _is_checkout(folder):
+    """A checkout of this repository: its errata file and its figures/ folder side by side."""
+    return (folder / "paper_errata.md").is_file() and (folder / "figures").is_dir()
+
+
+def figures_dir(package_dir=None, cwd=None):
+    """The repository's figures/ folder, where the notebooks write.
+
+    The package's own checkout when ddmr is run from one (an editable install); otherwise the
+    checkout that contains the working directory (a notebook of a checkout run against an
+    installed ddmr).  Anywhere else (an installed ddmr outside a checkout) there is no figures
+    folder to write to, and this raises RuntimeError: pass `directory=` to save_figure instead.
+    """
+    package_dir = pathlib.Path(package_dir or pathlib.Path(__file__).resolve().parent)
+    if _is_checkout(package_dir.parent):
+        return package_dir.parent / "figures"
+    here = pathlib.Path(cwd or os.getcwd()).resolve()
+    for folder in (here, *here.parents):
+        if _is_checkout(folder):
+            return folder / "figures"
+    raise RuntimeError(f"ddmr is installed outside a checkout ({package_dir}) and {here} is not "
+                       f"inside one, so there is no figures/ folder to write to; run from a "
+                       f"checkout of the repository or pass directory= explicitly")
+
+
+def __getattr__(name):
+    # FIGURES_DIR is looked up when it is used, so that importing ddmr never needs a checkout
+    if name == "FIGURES_DIR":
+        return figures_dir()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: The project's figure style: one look for every figure.
 STYLE = {
@@ -47,28 +76,35 @@ def save_figure(fig, name: str, directory=None) -> list[pathlib.Path]:
     """
     if not name or "/" in name or name.endswith((".svg", ".png")):
         raise ValueError(f"name must be a bare file stem such as 'fig3_path', got {name!r}")
-    directory = pathlib.Path(directory) if directory is not None else FIGURES_DIR
+    directory = pathlib.Path(directory) if directory is not None else figures_dir()
     directory.mkdir(parents=True, exist_ok=True)
     paths = [directory / f"{name}.svg", directory / f"{name}.png"]
     with matplotlib.rc_context({"svg.hashsalt": STYLE["svg.hashsalt"]}):
-        fig.savefig(paths[0], format="svg", metadata={"Date": None, "Creator": None})
-        fig.savefig(paths[1], format="png", metadata={"Software": None})
+        for path, kind, metadata in zip(paths, ("svg", "png"), ({"Date": None, "Creator": None},
+                                                                 {"Software": None})):
+            _atomic(path, lambda handle: fig.savefig(handle, format=kind, metadata=metadata), "wb")
     return paths
 
 
-def write_text(path, text: str) -> pathlib.Path:
-    """Write `text` to `path` through a temporary file in the same folder, renamed into place, so
-    that an interrupt leaves either the old file or the new one, never half of one."""
+def _atomic(path, write, mode):
+    """Run write(handle) on a temporary file in path's folder, then rename it onto path: an
+    interrupt leaves the old file or the new one, never half of one, and no temporary."""
     path = pathlib.Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w") as handle:
-            handle.write(text)
+        with os.fdopen(fd, mode) as handle:
+            write(handle)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
         raise
     return path
+
+
+def write_text(path, text: str) -> pathlib.Path:
+    """Write `text` to `path` through a temporary file in the same folder, renamed into place, so
+    that an interrupt leaves either the old file or the new one, never half of one."""
+    return _atomic(path, lambda handle: handle.write(text), "w")
 
 
 def close(fig) -> None:

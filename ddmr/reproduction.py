@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 
@@ -196,7 +197,9 @@ def torque_shapes(sim):
 def reading_values(sim, view=MAIN_VIEW):
     """{quote: value} for one run, the errors read in `view`; time quotes get the settling time
     at the key numbers' 2 cm / 0.02 rad (their verdict uses tolerances_for_time)."""
-    numbers = {k: e["value"] for k, e in key_numbers(sim).items()}
+    with warnings.catch_warnings():   # the Simulink-defaults reading is loose on purpose
+        warnings.filterwarnings("ignore", "key numbers of a run with rtol", UserWarning)
+        numbers = {k: e["value"] for k, e in key_numbers(sim).items()}
     if view != MAIN_VIEW:
         for name, values in zip(("x_e", "y_e", "phi_e"), ERROR_VIEWS[view](sim)):
             numbers[f"extreme_{name}"] = grid_extreme(sim.t, values)[1]

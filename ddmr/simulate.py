@@ -27,6 +27,7 @@ import dataclasses
 import functools
 import math
 import numbers
+import warnings
 
 import numpy as np
 import sympy as sp
@@ -60,6 +61,19 @@ METHOD = "DOP853"
 METHODS = ("DOP853", "RK45", "Radau", "LSODA")
 RTOL = 1e-10
 ATOL = 1e-12
+#: The tolerances simulate() accepts: below 100 machine epsilons solve_ivp raises rtol itself;
+#: above 1e-3 (rtol) or 1e-6 (atol), Simulink's defaults, the dense output and the settling times
+#: computed from it are no longer trustworthy (at rtol 1e-2 a settling time comes out 9 times
+#: too late).  key_numbers() warns about any run looser than RTOL, ATOL.
+RTOL_RANGE = (100 * np.finfo(float).eps, 1e-3)
+ATOL_RANGE = (1e-300, 1e-6)
+#: The most right-hand-side evaluations simulate() spends before it stops: the main scenario
+#: needs about 3000 (DOP853) or 20000 (Radau); an explicit method on a stiff loop (gains of 1e4
+#: and more) needs millions, so the bound turns a hang into an error in a few seconds.
+MAX_RHS = 300_000
+#: The largest output grid (and sample count of simulate_sampled): 21 arrays of this many floats
+#: take about 170 MB.  A longer run needs a coarser t_eval (or step).
+MAX_OUTPUT_POINTS = 1_000_001
 #: Default output grid step (s): fine enough for the figures and for locating extrema.
 OUTPUT_STEP = 1e-3
 #: A state whose magnitude exceeds this is taken as a blown-up run (SI units; a 10 s run of the
@@ -77,6 +91,16 @@ PEAK_WINDOW = 0.5
 
 class SimulationError(RuntimeError):
     """A run that blew up (a state non-finite or absurdly large) or that the integrator gave up."""
+
+
+def wrap_angle(angle):
+    """angle mapped into [-pi, pi): the heading error phi_r - phi modulo 2 pi.
+
+    The law (27), the Lyapunov functions (16), (24) and the velocity errors (20) depend on phi_e
+    only through sin and cos, so the signal phi_e, every metric of it and every figure use this
+    wrapped value; a robot that starts a whole turn off the reference is not 6.28 rad off it.
+    """
+    return np.mod(np.asarray(angle, dtype=float) + math.pi, 2 * math.pi) - math.pi
 
 
 # --- validation ------------------------------------------------------------------------------
@@ -102,6 +126,39 @@ def _positive(name, value):
 def _choice(name, value, allowed):
     if value not in allowed:
         raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def _in_range(name, value, bounds):
+    value = _positive(name, value)
+    low, high = bounds
+    if not low <= value <= high:
+        raise ValueError(f"{name} must lie in [{low:.3g}, {high:.3g}] (what the method supports), "
+                         f"got {value!r}")
+    return value
+
+
+def _grid_size(name, t_final, step):
+    points = t_final / step + 1
+    if points > MAX_OUTPUT_POINTS:
+        raise ValueError(f"t_final = {t_final:g} s at a step of {step:g} s makes {points:.3g} points, "
+                         f"more than MAX_OUTPUT_POINTS = {MAX_OUTPUT_POINTS}; shorten t_final or "
+                         f"coarsen {name}")
+
+
+def _reference_at(reference, t, s):
+    """reference(t) checked on every call: 4 finite numbers, else SimulationError naming t."""
+    value = reference(t)
+    try:
+        count = len(value)
+    except TypeError:
+        count = None
+    if count != 4:
+        got = f"{count} values" if count is not None else repr(value)
+        raise SimulationError(_describe(t, s, f"the reference returned {got} "
+                                              f"({value!r}) instead of 4 (v_r, omega_r, v_r', omega_r')"))
+    if not all(map(math.isfinite, value)):
+        raise SimulationError(_describe(t, s, f"the reference returned {tuple(value)!r}"))
+    return value
 
 
 def check_reference(reference, t=0.0):
@@ -180,6 +237,8 @@ def vector_field(params=TABLE_I, plant_point="C", law="corrected", error_pose="c
     as ClosedLoop's functions, less per-call overhead.
     """
     _choice("plant_point", plant_point, PLANT_POINTS)
+    _choice("law", law, VARIANTS)
+    _choice("error_pose", error_pose, VARIANTS)
     values = substitutions(params)
     plain = sp.symbols(ctl.CONTROL_LAW_ARGS)
     to_plain = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
@@ -309,7 +368,7 @@ def _signals(loop, reference, t, s):
     v_r, om_r, v_r_dot, om_r_dot = reference(t)
     u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)
     tau_R, tau_L = loop.torques(vv, om, u1, u2)
-    return (u1, u2, tau_R, tau_L, x_e, y_e, phi_e, e4, e5, v_r, om_r)
+    return (u1, u2, tau_R, tau_L, x_e, y_e, float(wrap_angle(phi_e)), e4, e5, v_r, om_r)
 
 
 def _signals_on_grid(loop, reference, times, states):
@@ -321,6 +380,7 @@ def _signals_on_grid(loop, reference, times, states):
     u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law_array(x, y, ph, vv, om, xr, yr, phr, v_r, om_r,
                                                      v_r_dot, om_r_dot)
     tau_R, tau_L = loop.torques_array(vv, om, u1, u2)
+    phi_e = wrap_angle(phi_e)
     return np.array(np.broadcast_arrays(u1, u2, tau_R, tau_L, x_e, y_e, phi_e, e4, e5, v_r, om_r),
                     dtype=float)
 
@@ -369,39 +429,17 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
     """
     pose0, velocity0, reference_pose0 = _check_common(params, reference, t_final, pose0, velocity0,
                                                       reference_pose0, plant_point, law, error_pose)
-    rtol, atol = _positive("rtol", rtol), _positive("atol", atol)
+    rtol, atol = _in_range("rtol", rtol, RTOL_RANGE), _in_range("atol", atol, ATOL_RANGE)
     if isinstance(max_step, bool) or not isinstance(max_step, numbers.Real) or not max_step > 0:
         raise ValueError(f"max_step must be a number > 0, got {max_step!r}")
     state_limit = _positive("state_limit", state_limit)
     _choice("method", method, METHODS)
     t_final = float(t_final)
     steps = isinstance(t_eval, str) and t_eval == "steps"
-    if t_eval is None:
-        t_eval = np.linspace(0.0, t_final, int(round(t_final / OUTPUT_STEP)) + 1)
-    elif not steps:
-        t_eval = np.asarray(t_eval, dtype=float)
-        if t_eval.ndim != 1 or t_eval.size < 2 or not np.all(np.isfinite(t_eval)) \
-                or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_final:
-            raise ValueError(f"t_eval must be increasing finite times in [0, t_final], got {t_eval!r}")
+    t_eval = None if steps else _output_grid(t_final, t_eval)
 
     loop = closed_loop(params, plant_point, law, error_pose)
-    field = vector_field(params, plant_point, law, error_pose)
-    isfinite = math.isfinite
-
-    def rhs(t, s):
-        # Python floats: arithmetic on numpy scalars (what unpacking s gives) is ~3x slower.
-        x, y, ph, vv, om, _, _, xr, yr, phr = s.tolist()
-        ref = reference(t)
-        if not all(map(isfinite, ref)):
-            raise SimulationError(_describe(t, s, f"the reference returned {tuple(ref)!r}"))
-        try:
-            out = field(x, y, ph, vv, om, xr, yr, phr, *ref)
-        except (OverflowError, ValueError, ZeroDivisionError) as error:
-            raise SimulationError(_describe(t, s, f"the model could not be evaluated ({error})")) from None
-        if not all(map(isfinite, out)):
-            bad = next(n for n, val in zip(STATE_NAMES, out) if not isfinite(val))
-            raise SimulationError(_describe(t, s, f"the rate of {bad} is not finite"))
-        return out
+    rhs = _right_hand_side(vector_field(params, plant_point, law, error_pose), reference)
 
     def too_large(t, s):
         return state_limit - max(map(abs, s))
@@ -428,6 +466,49 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
     return _make(t_eval, states, signals, params, reference, settings, None if steps else sol.sol)
 
 
+def _output_grid(t_final, t_eval):
+    """The output times: t_eval checked, or a grid of step at most OUTPUT_STEP ending at t_final."""
+    if t_eval is None:
+        _grid_size("the output step", t_final, OUTPUT_STEP)
+        return np.linspace(0.0, t_final, max(1, round(t_final / OUTPUT_STEP)) + 1)
+    if isinstance(t_eval, str):
+        raise ValueError(f"t_eval must be None, 'steps' or increasing times, got {t_eval!r}")
+    t_eval = np.asarray(t_eval, dtype=float)
+    if t_eval.ndim != 1 or t_eval.size < 2 or not np.all(np.isfinite(t_eval)) \
+            or np.any(np.diff(t_eval) <= 0) or t_eval[0] < 0 or t_eval[-1] > t_final:
+        raise ValueError(f"t_eval must be increasing finite times in [0, t_final], got {t_eval!r}")
+    if t_eval.size > MAX_OUTPUT_POINTS:
+        raise ValueError(f"t_eval has {t_eval.size} points, more than MAX_OUTPUT_POINTS = {MAX_OUTPUT_POINTS}")
+    return t_eval
+
+
+def _right_hand_side(field, reference, max_rhs=MAX_RHS):
+    """solve_ivp's f(t, s) from the generated vector field, with every call checked and counted."""
+    isfinite = math.isfinite
+    calls = 0
+
+    def rhs(t, s):
+        nonlocal calls
+        calls += 1
+        if calls > max_rhs:
+            raise SimulationError(_describe(t, s, f"more than MAX_RHS = {max_rhs} evaluations of the "
+                                                  f"right-hand side; the loop is probably stiff (gains "
+                                                  f"far above Table I's?): try method='Radau' or "
+                                                  f"smaller gains"))
+        # Python floats: arithmetic on numpy scalars (what unpacking s gives) is ~3x slower.
+        x, y, ph, vv, om, _, _, xr, yr, phr = s.tolist()
+        ref = _reference_at(reference, t, s)
+        try:
+            out = field(x, y, ph, vv, om, xr, yr, phr, *ref)
+        except (OverflowError, ValueError, ZeroDivisionError) as error:
+            raise SimulationError(_describe(t, s, f"the model could not be evaluated ({error})")) from None
+        if not all(map(isfinite, out)):
+            bad = next(n for n, val in zip(STATE_NAMES, out) if not isfinite(val))
+            raise SimulationError(_describe(t, s, f"the rate of {bad} is not finite"))
+        return out
+    return rhs
+
+
 def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, step=1e-3,
                      derivative="backward", pose0=POSE0, velocity0=VELOCITY0,
                      reference_pose0=REFERENCE_POSE0, plant_point="C", law="corrected",
@@ -450,6 +531,7 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
     step = _positive("step", step)
     _choice("derivative", derivative, DERIVATIVES)
     state_limit = _positive("state_limit", state_limit)
+    _grid_size("step", t_final, step)
     n = int(round(t_final / step))
     if n < 1 or not math.isclose(n * step, t_final, rel_tol=1e-9):
         raise ValueError(f"step must divide t_final = {t_final!r}, got {step!r}")
@@ -457,16 +539,7 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
     fd_law = _numeric_finite_difference_law(params, law)
     plant_step = _positive("plant_step", plant_step)
     substeps = max(1, math.ceil(step / plant_step - 1e-9))
-    h = step / substeps
-    rates, ref_rates, nu_dot = loop.rates, loop.reference_rates, loop.nu_dot
-
-    def f(t, s, tau_R, tau_L):
-        _, _, ph, vv, om, _, _, _, _, phr = s
-        v_r, om_r = reference(t)[:2]
-        v_dot, om_dot = nu_dot(vv, om, tau_R, tau_L)
-        xd, yd, phd, thRd, thLd = rates(ph, vv, om)
-        xrd, yrd, phrd = ref_rates(phr, v_r, om_r)[:3]
-        return np.array((xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd))
+    hold = _held_torque_step(loop, reference, step / substeps, substeps)
 
     s = np.array((*pose0, *velocity0, 0.0, 0.0, *reference_pose0))
     times, states, signals = [], [], []
@@ -477,25 +550,44 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
             raise SimulationError(_describe(t, s, f"a state is not finite or exceeds state_limit = "
                                                   f"{state_limit:g}"))
         x, y, ph, vv, om, _, _, xr, yr, phr = s
-        ref = v_r, om_r, v_r_dot, om_r_dot = reference(t)
-        if not all(map(math.isfinite, ref)):
-            raise SimulationError(_describe(t, s, f"the reference returned {tuple(ref)!r}"))
-        u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot,
-                                                   om_r_dot)
+        ref = v_r, om_r, v_r_dot, om_r_dot = _reference_at(reference, t, s)
+        u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law(x, y, ph, vv, om, xr, yr, phr, *ref)
         if derivative == "backward":
+            # q_e' by a backward difference, the heading's modulo 2 pi (a wrap is not a turn)
             rate = (0.0, 0.0, 0.0) if previous is None else \
-                tuple((now - before) / step for now, before in zip((x_e, y_e, phi_e), previous))
+                ((x_e - previous[0]) / step, (y_e - previous[1]) / step,
+                 float(wrap_angle(phi_e - previous[2])) / step)
             u1, u2 = fd_law(x_e, y_e, phi_e, *rate, vv, om, v_r, om_r, v_r_dot, om_r_dot)
             previous = (x_e, y_e, phi_e)
         tau_R, tau_L = loop.torques(vv, om, u1, u2)
         times.append(t)
         states.append(s.copy())
-        signals.append((u1, u2, tau_R, tau_L, x_e, y_e, phi_e, e4, e5, v_r, om_r))
-        if k == n:
-            break
+        signals.append((u1, u2, tau_R, tau_L, x_e, y_e, float(wrap_angle(phi_e)), e4, e5, v_r, om_r))
+        if k < n:
+            s = hold(t, s, tau_R, tau_L)
+    settings = dict(kind="sampled", plant_point=plant_point, law=law, error_pose=error_pose,
+                    pose0=pose0, velocity0=velocity0, reference_pose0=reference_pose0,
+                    t_final=float(t_final), step=step, derivative=derivative, substeps=substeps)
+    return _make(times, np.array(states).T, np.array(signals, dtype=float).T, params, reference, settings)
+
+
+def _held_torque_step(loop, reference, h, substeps):
+    """advance(t, s, tau_R, tau_L): the plant and the reference over one sample, torques held,
+    by `substeps` classical RK4 steps of h."""
+    rates, ref_rates, nu_dot = loop.rates, loop.reference_rates, loop.nu_dot
+
+    def f(t, s, tau_R, tau_L):
+        _, _, ph, vv, om, _, _, _, _, phr = s
+        v_r, om_r = _reference_at(reference, t, s)[:2]
+        v_dot, om_dot = nu_dot(vv, om, tau_R, tau_L)
+        xd, yd, phd, thRd, thLd = rates(ph, vv, om)
+        xrd, yrd, phrd = ref_rates(phr, v_r, om_r)[:3]
+        return np.array((xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd))
+
+    def advance(t, s, tau_R, tau_L):
         try:
             with np.errstate(over="ignore", invalid="ignore"):  # checked at the next sample
-                for j in range(substeps):  # RK4 with the torques held
+                for j in range(substeps):
                     tj = t + j * h
                     k1 = f(tj, s, tau_R, tau_L)
                     k2 = f(tj + h / 2, s + h / 2 * k1, tau_R, tau_L)
@@ -504,10 +596,8 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
                     s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         except (OverflowError, ValueError, ZeroDivisionError) as error:
             raise SimulationError(_describe(t, s, f"the model could not be evaluated ({error})")) from None
-    settings = dict(kind="sampled", plant_point=plant_point, law=law, error_pose=error_pose,
-                    pose0=pose0, velocity0=velocity0, reference_pose0=reference_pose0,
-                    t_final=float(t_final), step=step, derivative=derivative, substeps=substeps)
-    return _make(times, np.array(states).T, np.array(signals, dtype=float).T, params, reference, settings)
+        return s
+    return advance
 
 
 def evaluate(sim, times):
@@ -517,8 +607,14 @@ def evaluate(sim, times):
     interpolates linearly between samples (its signals are piecewise constant in truth).
     """
     times = np.atleast_1d(np.asarray(times, dtype=float))
+    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any(times < sim.t[0]) \
+            or np.any(times > sim.t[-1]):
+        raise ValueError(f"times must be finite and inside the run, [{sim.t[0]:g}, {sim.t[-1]:g}] s, "
+                         f"got {times!r}")
     if sim.solution is None:
-        return {n: np.interp(times, sim.t, getattr(sim, n)) for n in STATE_NAMES + SIGNAL_NAMES}
+        out = {n: np.interp(times, sim.t, getattr(sim, n)) for n in STATE_NAMES + SIGNAL_NAMES}
+        out["phi_e"] = wrap_angle(np.interp(times, sim.t, np.unwrap(sim.phi_e)))  # not across a wrap
+        return out
     st = sim.settings
     loop = closed_loop(sim.params, st["plant_point"], st["law"], st["error_pose"])
     states = sim.solution(times)
@@ -634,7 +730,14 @@ def key_numbers(sim):
 
     Extremes are the grid extremes refined on the dense output (the grid is fine enough that
     refining it changes nothing at 4 significant figures: reproduce/04_numerical_trust.ipynb).
+    A run integrated more loosely than the main scenario (RTOL, ATOL) gets a UserWarning: its
+    settling times and small values may be off.
     """
+    st = sim.settings
+    if st.get("kind") in ("continuous", "steps") and (st["rtol"] > RTOL or st["atol"] > ATOL):
+        warnings.warn(f"key numbers of a run with rtol = {st['rtol']:g}, atol = {st['atol']:g}, looser "
+                      f"than the main scenario's ({RTOL:g}, {ATOL:g}): settling times and values near "
+                      f"0 may be off", UserWarning, stacklevel=2)
     values = {}
     for name in ("tau_R", "tau_L"):
         values[f"{name}_0"] = _signal_at(sim, name, 0.0)
@@ -682,6 +785,8 @@ def round_significant(value, digits, floor=ZERO_FLOOR):
 
 def format_significant(value, digits=4):
     """Text of round_significant(value, digits), trailing zeros kept ("1.090"); None -> "n/a"."""
+    if isinstance(digits, bool) or not isinstance(digits, numbers.Integral) or digits < 1:
+        raise ValueError(f"digits must be a whole number >= 1, got {digits!r}")
     value = round_significant(value, digits)
     if value is None:
         return "n/a"
