@@ -1,16 +1,27 @@
 """ddmr: the model, controller and simulation of Mao and Dai's differential-drive robot.
 
-Every formula and number the notebooks use lives here once:
+Every formula and number the notebooks use lives here once.  The modules, ground floor first
+(each imports only modules above it in this list):
 
-parameters  Table I (TABLE_I) and the RobotParameters dataclass
-symbols     the SymPy symbols shared by every derivation
-kinematics  positions, constraints Lambda (4), velocity maps S (6), about A or C
-dynamics    kinetic energy, Lagrange's equations (8)-(9), reduced model (10), torque law (11)
-control     error pose (14)-(15), backstepping law (16)-(29)
-scenario    Sec. V's reference and initial conditions (the main scenario), stated once
-simulate    the closed loop of Sec. V with solve_ivp, key numbers, the readings of Sec. V
-figures     Figs 3-9 and the comparison figures (imports matplotlib; import it explicitly)
-plotting    one figure style, deterministic SVG/PNG saving
+checks          input checks shared by the numeric modules (ValueError naming the argument)
+formatting      numbers rounded to significant figures, as notebooks print and publish them
+parameters      Table I (TABLE_I) and the RobotParameters dataclass
+symbols         the SymPy symbols shared by every derivation
+scenario        Sec. V's reference and initial conditions (the main scenario), stated once
+paper           the numbers and shapes Sec. V quotes, typed once as printed
+kinematics      positions, constraints Lambda (4), velocity maps S (6), about A or C
+dynamics        kinetic energy, Lagrange's equations (8)-(9), reduced model (10), torque law (11)
+control         error pose (14)-(15), backstepping law (16)-(29), its finite-difference form
+point_a_control  a law under which the paper's point A tracks (beyond the paper)
+tableaus        the Runge-Kutta tableaus of the batch (DOP853, RK4), with their sources
+numeric         the one numeric layer: the model and law as fast functions, cached on disk
+simulate        the closed loop integrated: solve_ivp, the sampled loop, evaluate()
+metrics         run metrics: extremes, settling times
+batch           many closed loops at once, as numpy arrays
+reproduction    the comparison with Sec. V: key numbers, readings, verdicts, tables
+plotting        one figure style, deterministic SVG/PNG saving, atomic writes
+figures         Figs 3-9 and the comparison figures (imports matplotlib; import it explicitly)
+contact_model   the robot in MuJoCo (imports mujoco; import it explicitly)
 """
 from . import control, dynamics, kinematics, scenario, simulate
 from .parameters import TABLE_I, RobotParameters

@@ -6,7 +6,8 @@ but every run of a batch is a column of one (7, n) robot state array (the refere
 (3, 1) array shared by the runs, or (3, n) if the runs start it differently), so one evaluation
 of the right-hand side advances all runs.  The functions are lambdified (numpy, cse=True) from
 the same symbolic objects as ddmr.simulate's, with the robot parameters and the gains as
-arguments instead of substituted numbers, so that each run can have its own:
+arguments instead of substituted numbers (ddmr.numeric, the one numeric layer), so that each run
+can have its own:
 
   plant_params       the robot that is simulated (the reduced dynamics and its kinematics)
   controller_params  what the controller believes (the torque law (11)) and its gains k1..k4
@@ -25,7 +26,7 @@ frozen and reported by index (BatchResult.diverged, .t_diverged); the others go 
 
 Method and step: the cost of a batch is the number of right-hand-side evaluations (stages) times
 the cost of one, so the default is a high-order formula at a large step: the 12-stage, 8th-order
-Dormand-Prince formula (scipy's DOP853 tableau) at 0.02 s, 6000 stages for 10 s.  On the main
+Dormand-Prince formula (DOP853's tableau, ddmr.tableaus) at 0.02 s, 6000 stages for 10 s.  On the main
 scenario it agrees with ddmr.simulate's solve_ivp run (DOP853, rtol 1e-10) to better than 1e-7 in
 every state, inside the 1e-6 of issue 7 (tests/test_batch.py, extensions/01_batch_simulator.ipynb,
 which also checks both orders); classical RK4 needs a 2.5 ms step (16000 stages) for about 2e-8
@@ -35,23 +36,21 @@ Parameter-only coefficients of (10) and (11) are evaluated once per batch, not a
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import numbers
 from collections.abc import Mapping
 
 import numpy as np
-import sympy as sp
 
 from . import control as ctl
-from . import dynamics as dyn
-from . import kinematics as kin
-from . import point_a_control as pac
+from . import numeric, tableaus
+from .checks import check_reference, choice
+from .control import wrap_angle
+from .metrics import settle_margin
 from .parameters import TABLE_I, RobotParameters
 from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
-from .simulate import (MAX_OUTPUT_POINTS, STATE_LIMIT, STATE_NAMES, check_reference, settle_margin,
-                       wrap_angle)
-from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, v, x, y
+from .simulate import MAX_OUTPUT_POINTS, STATE_LIMIT, STATE_NAMES
+from .symbols import GAINS, PARAMETERS
 
 #: The fields of RobotParameters, in the order the generated functions take them.
 FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
@@ -70,159 +69,12 @@ METHOD = "DOP853"
 STEP = 0.02
 OUTPUT_STEP = 0.02
 
-_ARGS = sp.symbols(ctl.CONTROL_LAW_ARGS)
-_NU_ARGS = sp.symbols("v omega tau_R tau_L")
-_REF_ARGS = sp.symbols("phi_r v_r omega_r")
-#: Names of the outputs of the first stage function (before the torques are applied).
-_STAGE_OUTPUTS = ("x_dot", "y_dot", "phi_dot", "theta_R_dot", "theta_L_dot") + \
-    ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd")
-
-
-def _to_plain(expr):
-    """Replace the dynamicsymbols of the state and the reference by plain symbols."""
-    functions = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
-                         _ARGS))
-    functions.update({ctl.v_r_dot: _ARGS[10], ctl.omega_r_dot: _ARGS[11]})
-    return sp.sympify(expr).xreplace(functions)
-
-
-@functools.lru_cache(maxsize=None)
-def law_expressions(law="corrected", error_pose="corrected"):
-    """The law's outputs [u1, u2, x_e, y_e, phi_e, e4, e5] (ddmr.control.CONTROL_LAW_OUTPUTS).
-
-    In the plain symbols ddmr.control.CONTROL_LAW_ARGS, the robot parameters and the gains:
-    ddmr.control.acceleration_law(law) with the error pose error_pose of (14), or
-    ddmr.point_a_control for law="point_A".  sin and cos of phi_e = phi_r - phi are expanded
-    into those of phi and phi_r (fewer trigonometric evaluations over the runs).
-    """
-    _choice("law", law, LAWS)
-    _choice("error_pose", error_pose, ERROR_POSES)
-    if law == "point_A":
-        if error_pose != "corrected":
-            raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
-        outputs = list(pac.symbolic_outputs())
-    else:
-        e4, e5 = ctl.velocity_errors()
-        pose = dict(zip((ctl.x_e, ctl.y_e, ctl.phi_e), ctl.error_pose(error_pose)))
-        outputs = [sp.expand_trig(sp.sympify(o).xreplace(pose))
-                   for o in (*ctl.acceleration_law(law), ctl.x_e, ctl.y_e, ctl.phi_e, e4, e5)]
-    return tuple(_to_plain(e) for e in outputs)
-
-
-#: Plain symbols for the auxiliary input u of the torque law (11).
-_U = sp.symbols("u1 u2")
-
-
-@functools.lru_cache(maxsize=None)
-def torque_expressions():
-    """[tau_R, tau_L] of the torque law (11) (ddmr.dynamics.torque_law()) in u1, u2, v, omega."""
-    return tuple(_to_plain(e) for e in dyn.torque_law())
-
-
-def controller_expressions(law="corrected", error_pose="corrected"):
-    """[u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd]: the law, then (11) with its u."""
-    outputs = law_expressions(law, error_pose)
-    u = dict(zip(_U, outputs[:2]))
-    return outputs + tuple(e.xreplace(u) for e in torque_expressions())
-
-
-@functools.lru_cache(maxsize=None)
-def kinematic_expressions(point="C"):
-    """[x', y', phi', theta_R', theta_L'] of the plant, from ddmr.kinematics.velocity_map(point).
-
-    In the plain symbols of CONTROL_LAW_ARGS and the robot parameters.
-    """
-    _choice("plant_point", point, PLANT_POINTS)
-    rates = sp.Matrix(kin.velocity_map(point)) * sp.Matrix(kin.nu_vector())
-    return tuple(_to_plain(r) for r in rates)
-
-
-@functools.lru_cache(maxsize=None)
-def dynamics_expressions():
-    """[v', omega'] from ddmr.dynamics.reduced_model() (the paper's (10); the same about A and C).
-
-    In the plain symbols v, omega, tau_R, tau_L and the robot parameters.
-    """
-    plain = dict(zip((v, omega, tau_R, tau_L), _NU_ARGS))
-    return tuple(sp.sympify(e).xreplace(plain) for e in dyn.reduced_model().nu_dot)
-
-
-@functools.lru_cache(maxsize=None)
-def reference_expressions():
-    """[x_r', y_r', phi_r']: the reference is a unicycle (ddmr.kinematics' map for point C)."""
-    rates = (sp.Matrix(kin.base_velocity_map("C")) * sp.Matrix(kin.nu_vector()))
-    return tuple(rates.xreplace(dict(zip((phi, v, omega), _REF_ARGS))))
-
-
-def _hoist(exprs, variables, prefix):
-    """Write each expression, a polynomial in `variables`, as sum(c_i * monomial_i).
-
-    Returns (expressions in fresh symbols c_i, the symbols, the c_i as functions of the
-    parameters).  The c_i are then evaluated once per batch, not at every stage, and each
-    monomial costs one array operation over the runs.
-    """
-    coefficients, rewritten = {}, []
-    for expr in exprs:
-        terms = []
-        for powers, coefficient in sp.Poly(sp.expand(expr), *variables).terms():
-            c = coefficients.setdefault(sp.factor(coefficient),
-                                        sp.Symbol(f"{prefix}{len(coefficients)}"))
-            terms.append(c * sp.Mul(*(g**p for g, p in zip(variables, powers))))
-        rewritten.append(sp.Add(*terms))
-    return rewritten, tuple(coefficients.values()), tuple(coefficients)
-
-
-@functools.lru_cache(maxsize=None)
-def _stage_functions(law, error_pose, point):
-    """The numeric functions of one stage of the integrator (lambdified, numpy, cse=True).
-
-    before(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r', omega_r', *controller
-           parameters and gains, *torque coefficients, *plant parameters) -> _STAGE_OUTPUTS
-           (the plant's kinematic rates, the law, the torques (11))
-    nu_dot(v, omega, tau_R, tau_L, *dynamics coefficients) -> (v', omega')
-    reference(phi_r, v_r, omega_r) -> (x_r', y_r', phi_r')
-    torque_coefficients(*parameters), dynamics_coefficients(*parameters): the coefficients
-           of (11) and (10), once per batch (for the controller's and the plant's parameters)
-    """
-    plant_symbols = tuple(sp.Symbol(f"plant_{s.name}", positive=True) for s in PARAMETERS)
-    to_plant = dict(zip(PARAMETERS, plant_symbols))
-    torques, tau_symbols, tau_coefficients = _hoist(torque_expressions(), (*_U, *_ARGS[3:5]), "c_tau")
-    law_outputs = law_expressions(law, error_pose)
-    u = dict(zip(_U, law_outputs[:2]))
-    exprs = [e.xreplace(to_plant) for e in kinematic_expressions(point)]
-    exprs += list(law_outputs) + [e.xreplace(u) for e in torques]
-    before = sp.lambdify(_ARGS + PARAMETERS + GAINS + tau_symbols + plant_symbols, exprs,
-                         modules="numpy", cse=True)
-    rates, nu_symbols, nu_coefficients = _hoist(dynamics_expressions(), _NU_ARGS, "c_nu")
-    nu_dot = sp.lambdify(_NU_ARGS + nu_symbols, rates, modules="numpy", cse=True)
-    reference = sp.lambdify(_REF_ARGS, reference_expressions(), modules="numpy", cse=True)
-    torque_coefficients = sp.lambdify(PARAMETERS, tau_coefficients, modules="numpy")
-    dynamics_coefficients = sp.lambdify(PARAMETERS, nu_coefficients, modules="numpy")
-    return before, nu_dot, reference, torque_coefficients, dynamics_coefficients
-
-
-def _rk4():
-    A = np.array([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1, 0]], dtype=float)
-    return A, np.array([1, 2, 2, 1]) / 6.0, np.array([0, 0.5, 0.5, 1.0]), 4
-
-
-def _dop853():
-    from scipy.integrate._ivp import dop853_coefficients as c  # scipy's Dormand-Prince 8 tableau
-    return c.A[:c.N_STAGES, :c.N_STAGES], c.B, c.C[:c.N_STAGES], 8
-
-
-#: Explicit Runge-Kutta tableaus (A, b, c, order) by name.  "DOP853": the 12-stage, 8th-order
-#: Dormand-Prince formula (the coefficients of scipy's DOP853, used here at a fixed step);
-#: "RK4": the classical 4-stage, 4th-order formula.
-METHODS = {"DOP853": _dop853, "RK4": _rk4}
+#: Explicit Runge-Kutta tableaus (A, b, c, order) by name: "DOP853", the 12-stage, 8th-order
+#: Dormand-Prince formula, and "RK4", the classical 4-stage formula (ddmr.tableaus, with sources).
+METHODS = {"DOP853": tableaus.dop853, "RK4": tableaus.rk4}
 
 
 # --- input ------------------------------------------------------------------------------------
-
-def _choice(name, value, allowed):
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-
 
 def _column(name, value):
     """A float, or a 1-D float array over runs (a length-1 array counts as a float)."""
@@ -459,13 +311,72 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
     Wheel angles start at 0.  Bad input (unknown names, non-finite or non-positive parameters,
     arrays of different numbers of runs, an empty batch) raises ValueError naming it.
     """
+    inputs = _checked_inputs(plant_params, controller_params, reference, t_final, step, output_step,
+                             method, pose0, velocity0, reference_pose0, plant_point, law, error_pose,
+                             torque_limit, disturbance, n_runs, record, state_limit)
+    t_final = float(t_final)
+    n_out, k, n_steps, h = _grid(t_final, step, output_step)
+    t_out = np.linspace(0.0, t_final, n_out + 1)
+    functions = numeric.loop_functions(law, error_pose, plant_point, "numpy")
+    args, plant_args = functions.arguments(inputs.controller, inputs.plant)
+    rhs = _right_hand_side(functions, args, plant_args, reference, inputs.limit, inputs.disturbance_at)
+
+    # The robot's state (7, n): x, y, phi, v, omega, theta_R, theta_L.  The reference pose (3, m)
+    # is one column when every run starts it at the same pose (then it costs nothing per run).
+    n = inputs.n
+    m = n if any(np.ndim(c) for c in inputs.ref_pose) else 1
+    robot = np.empty((7, n))
+    for i, c in enumerate((*inputs.pose, *inputs.velocity, 0.0, 0.0)):
+        robot[i] = c
+    ref = np.empty((3, m))
+    for i, c in enumerate(inputs.ref_pose):
+        ref[i] = c
+
+    recorder = _Recorder(inputs.record, n, n_out)
+    robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, METHODS[method](), n_steps, k, h,
+                                               state_limit, recorder)
+    with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
+        out, tau_R_, tau_L_ = rhs(t_final, robot, ref, np.empty((7, n)), np.empty((3, m)))
+    recorder.keep(n_out, robot, ref, out, tau_R_, tau_L_)
+    diverged = ~alive
+    data = recorder.finish(t_out, diverged, t_diverged)
+    final = {name: np.broadcast_to(row, (n,)).copy()
+             for name, row in zip(STATE_NAMES, list(robot) + list(ref))}
+    settings = dict(plant_point=plant_point, law=law, error_pose=error_pose, method=method,
+                    t_final=t_final, step=h, output_step=t_final / n_out, n_runs=n,
+                    state_limit=float(state_limit), torque_limit=inputs.limit,
+                    disturbance=disturbance is not None)
+    return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
+                       peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
+                       settings=settings)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Inputs:
+    """simulate_batch's arguments, checked: parameter columns, initial conditions, limits."""
+
+    plant: dict
+    controller: dict
+    pose: list
+    velocity: list
+    ref_pose: list
+    limit: object
+    record: tuple
+    disturbance_at: object
+    n: int
+
+
+def _checked_inputs(plant_params, controller_params, reference, t_final, step, output_step, method,
+                    pose0, velocity0, reference_pose0, plant_point, law, error_pose, torque_limit,
+                    disturbance, n_runs, record, state_limit):
+    """Every argument of simulate_batch checked (ValueError naming it), as _Inputs."""
     plant = _parameter_columns("plant_params", plant_params)
     controller = plant if controller_params is None else _parameter_columns("controller_params",
                                                                            controller_params)
-    _choice("plant_point", plant_point, PLANT_POINTS)
-    _choice("law", law, LAWS)
-    _choice("error_pose", error_pose, ERROR_POSES)
-    _choice("method", method, tuple(METHODS))
+    choice("plant_point", plant_point, PLANT_POINTS)
+    choice("law", law, LAWS)
+    choice("error_pose", error_pose, ERROR_POSES)
+    choice("method", method, tuple(METHODS))
     if law == "point_A":
         _check_values("controller_params['d'] (the point-A law needs d > 0)", controller["d"],
                       positive=True)
@@ -486,9 +397,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         _check_values("torque_limit", limit, positive=True, allow_inf=True)
         if np.all(np.isinf(limit)):
             limit = None
-    if isinstance(record, str):
-        record = (record,)
-    record = tuple(record)
+    record = (record,) if isinstance(record, str) else tuple(record)
     unknown = [r for r in record if r not in RECORDABLE]
     if unknown:
         raise ValueError(f"record must name items of {RECORDABLE}, got {unknown}")
@@ -499,6 +408,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
              + [(f"velocity0[{i}]", c) for i, c in enumerate(velocity)]
              + [(f"reference_pose0[{i}]", c) for i, c in enumerate(ref_pose)]
              + ([("torque_limit", limit)] if limit is not None else []))
+    disturbance_at = None
     if disturbance is not None:
         if not callable(disturbance):
             raise ValueError(f"disturbance must be None or callable t -> (tau_dR, tau_dL), "
@@ -506,43 +416,27 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         named += [(f"disturbance(0)[{i}]", _column(f"disturbance(0)[{i}]", c))
                   for i, c in enumerate(_disturbance_values(disturbance, 0.0))]
         disturbance_at = _checked_disturbance(disturbance)
-    n = _batch_size(named, n_runs)
+    return _Inputs(plant, controller, pose, velocity, ref_pose, limit, record, disturbance_at,
+                   _batch_size(named, n_runs))
 
-    # the grid: n_out output steps of k integration steps each
-    t_final = float(t_final)
+
+def _grid(t_final, step, output_step):
+    """(n_out, k, n_steps, h): n_out output steps of k integration steps of h each."""
     if t_final / output_step + 1 > MAX_OUTPUT_POINTS or t_final / step > 100 * MAX_OUTPUT_POINTS:
         raise ValueError(f"t_final = {t_final:g} s at an output step of {output_step:g} s and a step of "
                          f"{step:g} s makes too many points (at most MAX_OUTPUT_POINTS = "
                          f"{MAX_OUTPUT_POINTS} outputs); shorten t_final or coarsen the steps")
     n_out = max(1, math.ceil(t_final / output_step - 1e-9))
     k = max(1, math.ceil(t_final / n_out / step - 1e-9))
-    n_steps = n_out * k
-    h = t_final / n_steps
-    t_out = np.linspace(0.0, t_final, n_out + 1)
-    A, b, c_nodes, _ = METHODS[method]()
-    n_stages = len(b)
+    return n_out, k, n_out * k, t_final / (n_out * k)
 
-    before, nu_dot, ref_rates, torque_coefficients, dynamics_coefficients = \
-        _stage_functions(law, error_pose, plant_point)
-    controller_physical = [controller[f] for f in FIELDS[:len(PARAMETERS)]]
-    plant_physical = [plant[f] for f in FIELDS[:len(PARAMETERS)]]
-    args = ([controller[f] for f in FIELDS] + list(torque_coefficients(*controller_physical))
-            + plant_physical)
-    plant_args = list(dynamics_coefficients(*plant_physical))
 
-    # The robot's state (7, n): x, y, phi, v, omega, theta_R, theta_L.  The reference pose (3, m)
-    # is one column when every run starts it at the same pose (then it costs nothing per run).
-    m = n if any(np.ndim(c) for c in ref_pose) else 1
-    robot = np.empty((7, n))
-    for i, c in enumerate((*pose, *velocity, 0.0, 0.0)):
-        robot[i] = c
-    ref = np.empty((3, m))
-    for i, c in enumerate(ref_pose):
-        ref[i] = c
+def _right_hand_side(functions, args, plant_args, reference, limit, disturbance_at):
+    """rhs(t, robot, ref, d_robot, d_ref): write the rates at (t, robot, ref) into d_robot (7, n)
+    and d_ref (3, m); return the stage outputs and the applied torques."""
+    before, nu_dot, ref_rates = functions.stage, functions.nu_dot, functions.reference_rates
 
     def rhs(t, robot, ref, d_robot, d_ref):
-        """Write the rates at (t, robot, ref) into d_robot (7, n), d_ref (3, m); return the
-        stage outputs and the applied torques."""
         xx, yy, ph, vv, om = robot[:5]
         x_r_, y_r_, phi_r_ = ref
         value = reference(t)
@@ -555,7 +449,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         if limit is not None:
             tau_R_, tau_L_ = np.clip(tau_R_, -limit, limit), np.clip(tau_L_, -limit, limit)
         plant_R, plant_L = tau_R_, tau_L_
-        if disturbance is not None:
+        if disturbance_at is not None:
             d_R, d_L = disturbance_at(t)
             plant_R, plant_L = tau_R_ - d_R, tau_L_ - d_L
         v_dot, om_dot = nu_dot(vv, om, plant_R, plant_L, *plant_args)
@@ -564,35 +458,58 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         for i, row in enumerate(ref_rates(phi_r_, v_r, om_r)):
             d_ref[i] = row
         return out, tau_R_, tau_L_
+    return rhs
 
-    data = {name: np.full((n, n_out + 1), np.nan) for name in record}
-    robot_index = {name: i for i, name in enumerate(STATE_NAMES[:7])}
-    ref_index = {name: i for i, name in enumerate(STATE_NAMES[7:])}
-    out_index = {name: i for i, name in enumerate(_STAGE_OUTPUTS)}
-    peak, peak_cmd = np.zeros(n), np.zeros(n)
-    alive = np.ones(n, dtype=bool)
-    t_diverged = np.full(n, np.nan)
 
-    def keep(j, robot, ref, out, tau_R_, tau_L_):
-        nonlocal peak, peak_cmd
-        peak = np.fmax(peak, np.fmax(np.abs(tau_R_), np.abs(tau_L_)))
-        peak_cmd = np.fmax(peak_cmd, np.fmax(np.abs(out[12]), np.abs(out[13])))
+class _Recorder:
+    """The recorded signals on the output grid, and the peak torques over every stage start."""
+
+    def __init__(self, record, n, n_out):
+        self.data = {name: np.full((n, n_out + 1), np.nan) for name in record}
+        self.robot_index = {name: i for i, name in enumerate(STATE_NAMES[:7])}
+        self.ref_index = {name: i for i, name in enumerate(STATE_NAMES[7:])}
+        self.out_index = {name: i for i, name in enumerate(numeric.STAGE_OUTPUTS)}
+        self.peak, self.peak_cmd = np.zeros(n), np.zeros(n)
+
+    def keep(self, j, robot, ref, out, tau_R_, tau_L_):
+        self.peak = np.fmax(self.peak, np.fmax(np.abs(tau_R_), np.abs(tau_L_)))
+        self.peak_cmd = np.fmax(self.peak_cmd, np.fmax(np.abs(out[12]), np.abs(out[13])))
         if j is None:
             return
-        for name, array in data.items():
-            if name in robot_index:
-                array[:, j] = robot[robot_index[name]]
-            elif name in ref_index:
-                array[:, j] = ref[ref_index[name]]
+        for name, array in self.data.items():
+            if name in self.robot_index:
+                array[:, j] = robot[self.robot_index[name]]
+            elif name in self.ref_index:
+                array[:, j] = ref[self.ref_index[name]]
             elif name == "tau_R":
                 array[:, j] = tau_R_
             elif name == "tau_L":
                 array[:, j] = tau_L_
             elif name == "phi_e":   # modulo 2 pi, as ddmr.simulate's (a whole turn is no error)
-                array[:, j] = wrap_angle(out[out_index[name]])
+                array[:, j] = wrap_angle(out[self.out_index[name]])
             else:
-                array[:, j] = out[out_index[name]]
+                array[:, j] = out[self.out_index[name]]
 
+    def finish(self, t_out, diverged, t_diverged):
+        """The recorded arrays, NaN after each diverged run's divergence, read-only."""
+        if diverged.any():
+            late = t_out[None, :] >= t_diverged[diverged][:, None]
+            for array in self.data.values():
+                block = array[diverged]
+                block[late] = np.nan
+                array[diverged] = block
+        for array in self.data.values():
+            array.flags.writeable = False
+        return self.data
+
+
+def _integrate(rhs, robot, ref, tableau, n_steps, k, h, state_limit, recorder):
+    """n_steps explicit Runge-Kutta steps of h over every run at once; a run whose state leaves
+    [-state_limit, state_limit] (or is NaN) is frozen at its last good state.  Returns the final
+    robot and reference states, which runs are alive, and when the others diverged."""
+    A, b, c_nodes, _ = tableau
+    n_stages, n, m = len(b), robot.shape[1], ref.shape[1]
+    alive, t_diverged = np.ones(n, dtype=bool), np.full(n, np.nan)
     K_robot = np.empty((n_stages, 7, n))
     K_ref = np.empty((n_stages, 3, m))
     flat_robot, flat_ref = K_robot.reshape(n_stages, -1), K_ref.reshape(n_stages, -1)  # views
@@ -609,7 +526,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                 out, tau_R_, tau_L_ = rhs(t + c_nodes[j] * h, stage_robot, stage_ref, K_robot[j],
                                           K_ref[j])
                 if j == 0:  # the signals at (t, state): recorded, and the peak torques
-                    keep(i // k if i % k == 0 else None, robot, ref, out, tau_R_, tau_L_)
+                    recorder.keep(i // k if i % k == 0 else None, robot, ref, out, tau_R_, tau_L_)
             new_robot = robot + (hb @ flat_robot).reshape(7, n)
             ref = ref + (hb @ flat_ref).reshape(3, m)
             ok = np.abs(new_robot).max(axis=0) <= state_limit  # False for NaN too
@@ -620,22 +537,4 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                 alive &= ok
                 new_robot[:, ~alive] = robot[:, ~alive]  # frozen at the last good state
             robot = new_robot
-        out, tau_R_, tau_L_ = rhs(t_final, robot, ref, np.empty((7, n)), np.empty((3, m)))
-        keep(n_out, robot, ref, out, tau_R_, tau_L_)
-    diverged = ~alive
-    if diverged.any():
-        late = t_out[None, :] >= t_diverged[diverged][:, None]
-        for array in data.values():
-            block = array[diverged]
-            block[late] = np.nan
-            array[diverged] = block
-    for array in data.values():
-        array.flags.writeable = False
-    final = {name: np.broadcast_to(row, (n,)).copy()
-             for name, row in zip(STATE_NAMES, list(robot) + list(ref))}
-    settings = dict(plant_point=plant_point, law=law, error_pose=error_pose, method=method,
-                    t_final=t_final, step=h, output_step=t_final / n_out, n_runs=n,
-                    state_limit=float(state_limit), torque_limit=limit,
-                    disturbance=disturbance is not None)
-    return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=peak, peak_abs_tau_cmd=peak_cmd,
-                       diverged=diverged, t_diverged=t_diverged, settings=settings)
+    return robot, ref, alive, t_diverged

@@ -38,7 +38,8 @@ import mujoco
 import numpy as np
 
 from .parameters import RobotParameters
-from .simulate import STATE_NAMES, Simulation, SimulationError, closed_loop
+from . import numeric
+from .simulate import STATE_NAMES, Simulation, SimulationError
 
 #: Gravitational acceleration (m/s^2), the floor's normal load and MuJoCo's gravity.
 GRAVITY = 9.81
@@ -235,7 +236,7 @@ class Robot:
         d.qvel[:] = 0.0
         d.qvel[0:2] = v * math.cos(phi), v * math.sin(phi)
         d.qvel[5] = omega  # body frame; the base is level to within the settling tilt
-        d.qvel[self._dof] = closed_loop(params).rates(phi, v, omega)[3:5]
+        d.qvel[self._dof] = numeric.plant_rates(params)(phi, v, omega)[3:5]
         d.time = 0.0
         self._phi = phi
 
@@ -418,7 +419,7 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     """ddmr's controller driving the MuJoCo robot, sampled as the ddmr run `like`.
 
     At each sample t_k of `like` (up to t_final, default all) the controller of like's
-    configuration (ddmr.simulate.closed_loop: the law (27) and the torque law (11)) reads C's
+    configuration (ddmr.numeric.controller: the law (27) and the torque law (11)) reads C's
     state from MuJoCo and the reference pose of `like` (the reference does not depend on the
     plant); the torques, clipped to +-torque_limit if given, are held until t_{k+1}.
     Returns a ContactRun.
@@ -428,15 +429,14 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
         torque_limit = _number("torque_limit", torque_limit)
     n = _samples(like, t_final)
     st = like.settings
-    loop = closed_loop(like.params, "C", st["law"], st["error_pose"])
+    control = numeric.controller(like.params, st["law"], st["error_pose"])
     robot = Robot(like.params, settings, st["pose0"], st["velocity0"])
     rows, extra = [], []
     for k in range(n):
         x, y, phi, v, omega = robot.state()
         pose_r = (like.x_r[k], like.y_r[k], like.phi_r[k])
         ref = like.reference(like.t[k])
-        u1, u2, x_e, y_e, phi_e, e4, e5 = loop.law(x, y, phi, v, omega, *pose_r, *ref)
-        command = loop.torques(v, omega, u1, u2)
+        u1, u2, x_e, y_e, phi_e, e4, e5, *command = control(x, y, phi, v, omega, *pose_r, *ref)
         tau = command if torque_limit is None else \
             tuple(min(max(c, -torque_limit), torque_limit) for c in command)
         speeds, forces = robot.wheel_speeds(), robot.wheel_forces()

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
 import sympy as sp
 from sympy.physics.mechanics import dynamicsymbols
 
@@ -226,3 +227,41 @@ def control_law(params, variant="corrected", error_variant="corrected", backend=
     _check("error_variant", error_variant, VARIANTS)
     _check("backend", backend, BACKENDS)
     return _numeric_law(params, variant, error_variant, backend)
+
+
+# --- the law with measured error rates, and the error's heading modulo 2 pi -------------------
+
+#: Plain symbols for a measured error-pose rate, the inputs of the finite-difference law.
+XE_DOT, YE_DOT, PHIE_DOT = sp.symbols("xdot_e ydot_e phidot_e")
+
+
+def _measured_derivative(expr):
+    """d/dt of expr(x_e, y_e, phi_e, v_r, omega_r) with q_e' given as the symbols XE_DOT, ... ."""
+    return (expr.diff(x_e) * XE_DOT + expr.diff(y_e) * YE_DOT + expr.diff(phi_e) * PHIE_DOT
+            + expr.diff(v_r) * v_r_dot + expr.diff(omega_r) * omega_r_dot)
+
+
+@functools.lru_cache(maxsize=None)
+def finite_difference_law(variant="corrected"):
+    """(u1, u2) of (26) with the error-pose rates q_e' left as inputs XE_DOT, YE_DOT, PHIE_DOT.
+
+    The law (26) is u = [x_e, sin phi_e] + nu_d' + [k3 e4, k4 e5]; in acceleration_law the
+    derivative nu_d' of the virtual control (18) is taken along the error dynamics (15), which
+    gives (27).  Here that term is swapped for nu_d' written with measured rates of the error
+    pose, which is what Sec. V's finite difference estimates (erratum E38).  Putting q_e' = (15)
+    back gives (27) exactly (checked in the tests).
+    """
+    _check("variant", variant, VARIANTS)
+    law = acceleration_law(variant)
+    return tuple(sp.expand(u - time_derivative(nd) + _measured_derivative(nd))
+                 for u, nd in zip(law, virtual_control()))
+
+
+def wrap_angle(angle):
+    """angle mapped into [-pi, pi): the heading error phi_e = phi_r - phi modulo 2 pi.
+
+    The law (27), the Lyapunov functions (16), (24) and the velocity errors (20) depend on phi_e
+    only through sin and cos, so the signal phi_e, every metric of it and every figure use this
+    wrapped value: a robot that starts a whole turn off the reference is not 6.28 rad off it.
+    """
+    return np.mod(np.asarray(angle, dtype=float) + np.pi, 2 * np.pi) - np.pi

@@ -55,16 +55,16 @@ class RobotParameters:
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
                 raise ValueError(f"{name} must be a real number, got {value!r}")
             try:
-                value = float(value)
+                number = float(value)
             except OverflowError:
                 raise ValueError(f"{name} must be finite, got {value!r}") from None
-            if not math.isfinite(value):
+            if not math.isfinite(number):
                 raise ValueError(f"{name} must be finite, got {value!r}")
-            if name in _POSITIVE and not value > 0:
+            if name in _POSITIVE and not number > 0:
                 raise ValueError(f"{name} must be > 0, got {value!r}")
-            if name in _NON_NEGATIVE and not value >= 0:
+            if name in _NON_NEGATIVE and not number >= 0:
                 raise ValueError(f"{name} must be >= 0, got {value!r}")
-            object.__setattr__(self, name, value)
+            object.__setattr__(self, name, number)
         for name in ("m", "I", "I_C"):   # the derived quantities the model is built from
             try:
                 derived = getattr(self, name)

@@ -1,5 +1,6 @@
 """The paper comparison: the readings Sec. V leaves open, the verdict rule, and the tables.
 
+key_numbers()      the key numbers of a run, with units, definitions and the paper's values
 READINGS           the readings of the text, each one change from the main scenario
 run_readings()     run them ({name: Simulation}; the error-view readings share the main run)
 reading_values()   the value of every quote (and shape) under one reading
@@ -17,11 +18,109 @@ import warnings
 
 import numpy as np
 
+from .checks import check_reference, choice
+from .formatting import format_significant, round_significant
+from .metrics import PEAK_WINDOW, grid_extreme, settle_time, signed_extreme
 from .paper import PAPER_QUOTES, QUOTE_TITLES, SHAPES, figure_scale
 from .parameters import TABLE_I
 from .scenario import POSE0, T_FINAL, paper_reference
-from .simulate import (PEAK_WINDOW, _choice, check_reference, format_significant, grid_extreme,
-                       key_numbers, settle_time, simulate, simulate_sampled)
+from .simulate import ATOL, RTOL, evaluate, simulate, simulate_sampled
+
+# --- the key numbers of a run ------------------------------------------------------------------
+
+def _value_at(sim, name, t):
+    return float(evaluate(sim, [t])[name][0])
+
+
+#: Definitions and units of key_numbers(); the paper's value comes from PAPER_QUOTES.
+KEY_DEFINITIONS = {
+    "tau_R_0": ("N m", "right wheel torque (11) at t = 0"),
+    "tau_L_0": ("N m", "left wheel torque (11) at t = 0"),
+    "tau_R_0p1": ("N m", "right wheel torque (11) at t = 0.1 s"),
+    "tau_L_0p1": ("N m", "left wheel torque (11) at t = 0.1 s"),
+    "u1_0": ("m/s^2", "acceleration input u1 (27) at t = 0"),
+    "u2_0": ("rad/s^2", "acceleration input u2 (27) at t = 0"),
+    "max_abs_x_e": ("m", "largest |x_e| over the run, x_e the robot-frame error of (14)"),
+    "max_abs_y_e": ("m", "largest |y_e| over the run, y_e the robot-frame error of (14)"),
+    "max_abs_phi_e": ("rad", "largest |phi_e| over the run, phi_e = phi_r - phi of (14)"),
+    "extreme_x_e": ("m", "x_e (14) where |x_e| is largest, with its sign"),
+    "extreme_y_e": ("m", "y_e (14) where |y_e| is largest, with its sign"),
+    "extreme_phi_e": ("rad", "phi_e (14) where |phi_e| is largest, with its sign"),
+    "extreme_x_e_time": ("s", "the time of extreme_x_e"),
+    "extreme_y_e_time": ("s", "the time of extreme_y_e"),
+    "extreme_phi_e_time": ("s", "the time of extreme_phi_e"),
+    "tau_R_peak": ("N m", "largest right wheel torque (11) over the first 0.5 s"),
+    "tau_R_peak_time": ("s", "the time of tau_R_peak"),
+    "settle_time": ("s", "time after which sqrt(x_e^2 + y_e^2) < 0.02 m and |phi_e| < 0.02 rad "
+                         "for the rest of the run (null: not settled by the end)"),
+    "settle_time_1cm": ("s", "as settle_time, with 0.01 m and 0.01 rad"),
+    "settle_time_5mm": ("s", "as settle_time, with 0.005 m and 0.005 rad"),
+    "final_abs_x_e": ("m", "|x_e| at the end of the run"),
+    "final_abs_y_e": ("m", "|y_e| at the end of the run"),
+    "final_abs_phi_e": ("rad", "|phi_e| at the end of the run"),
+}
+
+
+def paper_value(key):
+    """The paper's value for a key of key_numbers(): a number, a list if Sec. V quotes several,
+    or None.  For max_abs_* it is the magnitude of the signed quote."""
+    base = {"max_abs_x_e": "extreme_x_e", "max_abs_y_e": "extreme_y_e",
+            "max_abs_phi_e": "extreme_phi_e"}.get(key, key)
+    values = [q["value"] for q in PAPER_QUOTES.values() if q["key"] == base]
+    if base != key:
+        values = [abs(val) for val in values]
+    if not values:
+        return None
+    return values[0] if len(values) == 1 else values
+
+
+def key_numbers(sim):
+    """The key numbers of a run: {key: {"value", "unit", "definition", "paper_value"}}.
+
+    Extremes are the grid extremes refined on the dense output (the grid is fine enough that
+    refining it changes nothing at 4 significant figures: reproduce/04_numerical_trust.ipynb).
+    A run integrated more loosely than the main scenario (RTOL, ATOL) gets a UserWarning: its
+    settling times and small values may be off.
+    """
+    st = sim.settings
+    if st.get("kind") in ("continuous", "steps") and (st["rtol"] > RTOL or st["atol"] > ATOL):
+        warnings.warn(f"key numbers of a run with rtol = {st['rtol']:g}, atol = {st['atol']:g}, looser "
+                      f"than the main scenario's ({RTOL:g}, {ATOL:g}): settling times and values near "
+                      f"0 may be off", UserWarning, stacklevel=2)
+    values = {}
+    for name in ("tau_R", "tau_L"):
+        values[f"{name}_0"] = _value_at(sim, name, 0.0)
+        values[f"{name}_0p1"] = _value_at(sim, name, 0.1) if sim.t[-1] >= 0.1 else None
+    values["u1_0"] = _value_at(sim, "u1", 0.0)
+    values["u2_0"] = _value_at(sim, "u2", 0.0)
+    for name in ("x_e", "y_e", "phi_e"):
+        when, extreme = signed_extreme(sim, name)
+        values[f"max_abs_{name}"] = abs(extreme)
+        values[f"extreme_{name}"] = extreme
+        values[f"extreme_{name}_time"] = when
+        values[f"final_abs_{name}"] = abs(float(getattr(sim, name)[-1]))
+    values["tau_R_peak_time"], values["tau_R_peak"] = signed_extreme(sim, "tau_R", t_max=PEAK_WINDOW,
+                                                                     sign=1)
+    values["settle_time"] = settle_time(sim)
+    values["settle_time_1cm"] = settle_time(sim, 0.01, 0.01)
+    values["settle_time_5mm"] = settle_time(sim, 0.005, 0.005)
+    return {key: {"value": values[key], "unit": unit, "definition": definition,
+                  "paper_value": paper_value(key)}
+            for key, (unit, definition) in KEY_DEFINITIONS.items()}
+
+
+#: Significant figures of the key numbers as published in figures/key_numbers.json (each digit
+#: survives a 100-fold tightening of the tolerances and a second integrator: reproduce/04).
+KEY_NUMBER_DIGITS = 6
+
+
+def rounded_key_numbers(numbers_, digits=KEY_NUMBER_DIGITS):
+    """key_numbers() with values and paper values rounded by round_significant()."""
+    return {key: {**entry, "value": round_significant(entry["value"], digits),
+                  "paper_value": round_significant(entry["paper_value"], digits)}
+            for key, entry in numbers_.items()}
+
+
 
 # --- the readings ------------------------------------------------------------------------------
 
@@ -104,7 +203,7 @@ def run_readings(names=None, params=TABLE_I, reference=paper_reference, t_final=
     """{name: Simulation} for the readings `names` (default all); view readings share "main"."""
     names = list(READINGS) if names is None else list(names)
     for name in names:
-        _choice("reading", name, tuple(READINGS))
+        choice("reading", name, tuple(READINGS))
     runs = {}
     for name in ["main"] + [n for n in names if n != "main"]:
         spec = READINGS[name]

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ddmr import TABLE_I, batch, control, dynamics, simulate
+from ddmr import TABLE_I, batch, control, dynamics, metrics, simulate
 from ddmr.scenario import REFERENCE_POSE0
-from ddmr.simulate import STATE_NAMES, paper_reference
+from ddmr.scenario import paper_reference
+from ddmr.simulate import STATE_NAMES
 
 MISMATCHED = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02)
 
@@ -123,7 +124,7 @@ def test_a_diverging_run_is_reported_by_index_and_the_others_go_on():
 
 def test_settling_time_agrees_with_key_numbers(main_runs):
     run, sim = main_runs
-    assert batch.settling_time(run)[0] == pytest.approx(simulate.settle_time(sim), abs=2e-3)
+    assert batch.settling_time(run)[0] == pytest.approx(metrics.settle_time(sim), abs=2e-3)
 
 
 def test_point_A_law_runs_in_the_batch_like_its_scalar_version():

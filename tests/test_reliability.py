@@ -18,7 +18,9 @@ import pytest
 
 from ddmr import TABLE_I, batch, plotting
 from ddmr import simulate as sim_module
-from ddmr.simulate import SimulationError, evaluate, format_significant, key_numbers, simulate
+from ddmr.formatting import format_significant
+from ddmr.reproduction import key_numbers
+from ddmr.simulate import SimulationError, evaluate, simulate
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -222,5 +224,6 @@ def test_format_significant_needs_a_digit():
 
 
 def test_vector_field_names_the_law_argument():
+    from ddmr import numeric
     with pytest.raises(ValueError, match="^law must be"):
-        sim_module.vector_field(law="foo")
+        numeric.loop_functions(law="foo")

@@ -7,10 +7,13 @@ import sympy as sp
 
 from ddmr import TABLE_I
 from ddmr import control as ctl
+from ddmr.control import PHIE_DOT, XE_DOT, YE_DOT, finite_difference_law
+from ddmr.formatting import round_significant
+from ddmr.metrics import signed_extreme
 from ddmr.paper import PAPER_QUOTES
-from ddmr.simulate import (SimulationError, XE_DOT, YE_DOT, PHIE_DOT, finite_difference_law,
-                           key_numbers, paper_reference, round_significant, signed_extreme,
-                           simulate, simulate_sampled)
+from ddmr.reproduction import key_numbers
+from ddmr.scenario import paper_reference
+from ddmr.simulate import SimulationError, simulate, simulate_sampled
 
 
 @pytest.fixture(scope="module")
@@ -260,29 +263,38 @@ def test_round_significant():
     assert round_significant([1.23456, None], 3) == [1.23, None]
 
 
-def test_vector_field_equals_the_composed_closed_loop_functions():
-    # simulate() integrates vector_field, one generated function; it must equal the chain
-    # law -> torques (11) -> nu_dot (10) and the rates q' = S nu of the ClosedLoop, built
-    # from the same symbolic objects, so that the two numeric paths cannot drift apart.
+def test_the_numeric_layer_equals_the_symbolic_modules():
+    # simulate() integrates numeric's generated `field`; it must equal the chain built by the
+    # symbolic modules' own lambdify: ddmr.control's law -> ddmr.dynamics' torque law (11) ->
+    # its reduced model (10), and q' = S nu of ddmr.kinematics, at random states, for both plant
+    # points, both laws and a robot unlike Table I.
+    import dataclasses
     import random
 
-    from ddmr.simulate import closed_loop, vector_field
+    from ddmr import dynamics, kinematics, numeric
+    from ddmr.symbols import substitutions
     rng = random.Random(3)
-    for plant_point in ("C", "A"):
-        for law in ("corrected", "printed"):
-            field = vector_field(TABLE_I, plant_point, law, "corrected")
-            loop = closed_loop(TABLE_I, plant_point, law, "corrected")
-            for _ in range(20):
-                x, y, ph, vv, om, xr, yr, phr = (rng.uniform(-2, 2) for _ in range(8))
-                v_r, om_r, v_r_dot, om_r_dot = (rng.uniform(-3, 3) for _ in range(4))
-                u1, u2 = loop.law(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)[:2]
-                tau_R, tau_L = loop.torques(vv, om, u1, u2)
-                v_dot, om_dot = loop.nu_dot(vv, om, tau_R, tau_L)
-                xd, yd, phd, thRd, thLd = loop.rates(ph, vv, om)
-                xrd, yrd, phrd = loop.reference_rates(phr, v_r, om_r)[:3]
-                expected = (xd, yd, phd, v_dot, om_dot, thRd, thLd, xrd, yrd, phrd)
-                got = field(x, y, ph, vv, om, xr, yr, phr, v_r, om_r, v_r_dot, om_r_dot)
-                assert got == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    other = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02, k2=7.0)
+    for params in (TABLE_I, other):
+        model = dynamics.numeric_model(params)
+        for plant_point in ("C", "A"):
+            S = sp.lambdify(kinematics.phi, sp.Matrix(kinematics.velocity_map(plant_point))
+                            .xreplace(substitutions(params)), "numpy")
+            for law in ("corrected", "printed"):
+                functions = numeric.loop_functions(law, "corrected", plant_point, "math")
+                stage_args, nu_args = functions.arguments(params)
+                symbolic_law = ctl.control_law(params, variant=law)
+                for _ in range(10):
+                    state = [rng.uniform(-2, 2) for _ in range(8)]
+                    ref = [rng.uniform(-3, 3) for _ in range(4)]
+                    u1, u2 = symbolic_law(*state, *ref)[:2]
+                    tau = model.torques(state[3], state[4], u1, u2)
+                    nu_dot = model.nu_dot(state[3], state[4], *tau)
+                    q_dot = list(np.array(S(state[2]), dtype=float) @ np.array(state[3:5]))
+                    ref_rates = (ref[0] * math.cos(state[7]), ref[0] * math.sin(state[7]), ref[1])
+                    expected = (*q_dot[:3], *nu_dot, *q_dot[3:], *ref_rates)
+                    got = functions.field(*state, *ref, *stage_args, *nu_args)
+                    assert got == pytest.approx(expected, rel=1e-10, abs=1e-10), (plant_point, law)
 
 
 def test_main_scenario_gives_the_torques_sec_v_quotes(main):

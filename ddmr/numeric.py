@@ -1,0 +1,358 @@
+"""The one numeric layer: ddmr's symbolic model and law turned into fast functions, once per
+configuration, with the robot's parameters and gains as arguments.
+
+A configuration is a law ("corrected" or "printed" (27), or "point_A": ddmr.point_a_control), an
+error pose ("corrected" or "printed" (14)), the plant's tracked point ("C" or "A") and a backend
+("math": scalar functions for a step-by-step integrator; "numpy": arrays over a grid or a batch).
+loop_functions() returns its LoopFunctions; ddmr.simulate (the continuous and the sampled loop)
+and ddmr.batch call nothing else generated.  Parameter-only coefficients of the torque law (11)
+and of the reduced model (10) are evaluated once per robot (`arguments`), not at every call.
+
+The generated Python source of every function is cached on disk, outside the repository
+($DDMR_CACHE_DIR, else $XDG_CACHE_HOME/ddmr, else ~/.cache/ddmr), keyed by a hash of ddmr's
+sources, SymPy's version and the configuration, so a new process (a notebook kernel, a test
+worker) builds nothing: the symbolic derivation runs once per change of the code.  Entries are
+written to a temporary file and renamed (safe with concurrent writers); one that is corrupt or
+was written for other sources is rebuilt and never used.  DDMR_CACHE=off turns the cache off.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import inspect
+import json
+import os
+import pathlib
+import sys
+import tempfile
+
+import numpy as np
+import sympy as sp
+
+from . import control as ctl
+from . import dynamics as dyn
+from . import kinematics as kin
+from . import point_a_control as pac
+from .checks import choice
+from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, v, x, y
+
+LAWS = ("corrected", "printed", "point_A")
+ERROR_POSES = ("corrected", "printed")
+PLANT_POINTS = ("C", "A")
+BACKENDS = ("math", "numpy")
+
+#: The plain symbols every generated function takes first (ddmr.control.CONTROL_LAW_ARGS).  The
+#: argument lists below reuse them (a Symbol is its name): phi, v, omega, phi_r, v_r, omega_r.
+ARGS = sp.symbols(ctl.CONTROL_LAW_ARGS)
+_NU_ARGS = (ARGS[3], ARGS[4], *sp.symbols("tau_R tau_L"))
+_REF_ARGS = ARGS[7:10]
+_RATE_ARGS = ARGS[2:5]
+_U = sp.symbols("u1 u2")
+_FD_ARGS = sp.symbols("x_e y_e phi_e xdot_e ydot_e phidot_e v omega v_r omega_r v_r_dot omega_r_dot")
+#: The plant's own parameters (they may differ from the controller's in ddmr.batch).
+_PLANT = tuple(sp.Symbol(f"plant_{s.name}", positive=True) for s in PARAMETERS)
+#: Outputs of `stage`: the plant's kinematic rates, the law, the commanded torques (11).
+STAGE_OUTPUTS = ("x_dot", "y_dot", "phi_dot", "theta_R_dot", "theta_L_dot") + \
+    ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd")
+
+
+# --- the expressions, from ddmr's symbolic modules ---------------------------------------------
+
+def _to_plain(expr):
+    """Replace the dynamicsymbols of the state and the reference by the plain symbols ARGS."""
+    functions = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r),
+                         ARGS))
+    functions.update({ctl.v_r_dot: ARGS[10], ctl.omega_r_dot: ARGS[11]})
+    return sp.sympify(expr).xreplace(functions)
+
+
+@functools.lru_cache(maxsize=None)
+def law_expressions(law="corrected", error_pose="corrected"):
+    """The law's outputs (ddmr.control.CONTROL_LAW_OUTPUTS) in ARGS, the parameters and gains.
+
+    ddmr.control.acceleration_law(law) with the error pose of (14), or ddmr.point_a_control for
+    law="point_A".  sin and cos of phi_e = phi_r - phi are expanded into those of phi and phi_r.
+    """
+    choice("law", law, LAWS)
+    choice("error_pose", error_pose, ERROR_POSES)
+    if law == "point_A":
+        if error_pose != "corrected":
+            raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
+        outputs = list(pac.symbolic_outputs())
+    else:
+        e4, e5 = ctl.velocity_errors()
+        pose = dict(zip((ctl.x_e, ctl.y_e, ctl.phi_e), ctl.error_pose(error_pose)))
+        outputs = [sp.expand_trig(sp.sympify(o).xreplace(pose))
+                   for o in (*ctl.acceleration_law(law), ctl.x_e, ctl.y_e, ctl.phi_e, e4, e5)]
+    return tuple(_to_plain(e) for e in outputs)
+
+
+@functools.lru_cache(maxsize=None)
+def torque_expressions():
+    """[tau_R, tau_L] of the torque law (11) (ddmr.dynamics.torque_law()) in u1, u2, v, omega."""
+    return tuple(_to_plain(e) for e in dyn.torque_law())
+
+
+@functools.lru_cache(maxsize=None)
+def kinematic_expressions(point="C"):
+    """[x', y', phi', theta_R', theta_L'] of the plant, from ddmr.kinematics.velocity_map(point)."""
+    choice("plant_point", point, PLANT_POINTS)
+    rates = sp.Matrix(kin.velocity_map(point)) * sp.Matrix(kin.nu_vector())
+    return tuple(_to_plain(r) for r in rates)
+
+
+@functools.lru_cache(maxsize=None)
+def dynamics_expressions():
+    """[v', omega'] from ddmr.dynamics.reduced_model() (the paper's (10); the same about A and C)."""
+    plain = dict(zip((v, omega, tau_R, tau_L), _NU_ARGS))
+    return tuple(sp.sympify(e).xreplace(plain) for e in dyn.reduced_model().nu_dot)
+
+
+@functools.lru_cache(maxsize=None)
+def reference_expressions():
+    """[x_r', y_r', phi_r']: the reference is a unicycle (ddmr.kinematics' map for point C)."""
+    rates = (sp.Matrix(kin.base_velocity_map("C")) * sp.Matrix(kin.nu_vector()))
+    return tuple(rates.xreplace(dict(zip((phi, v, omega), _REF_ARGS))))
+
+
+def finite_difference_expressions(law):
+    """(u1, u2) of ddmr.control.finite_difference_law in the plain symbols _FD_ARGS and the gains."""
+    source = (ctl.x_e, ctl.y_e, ctl.phi_e, ctl.XE_DOT, ctl.YE_DOT, ctl.PHIE_DOT, v, omega, ctl.v_r,
+              ctl.omega_r, ctl.v_r_dot, ctl.omega_r_dot)
+    plain = dict(zip(source, _FD_ARGS))
+    return tuple(u.xreplace(plain) for u in ctl.finite_difference_law(law))
+
+
+def _hoist(exprs, variables, prefix):
+    """Write each expression, a polynomial in `variables`, as sum(c_i * monomial_i).
+
+    Returns (expressions in fresh symbols c_i, the symbols, the c_i as functions of the
+    parameters): the c_i are evaluated once per robot, and each monomial costs one operation.
+    """
+    coefficients, rewritten = {}, []
+    for expr in exprs:
+        terms = []
+        for powers, coefficient in sp.Poly(sp.expand(expr), *variables).terms():
+            c = coefficients.setdefault(sp.factor(coefficient),
+                                        sp.Symbol(f"{prefix}{len(coefficients)}"))
+            terms.append(c * sp.Mul(*(g**p for g, p in zip(variables, powers))))
+        rewritten.append(sp.Add(*terms))
+    return rewritten, tuple(coefficients.values()), tuple(coefficients)
+
+
+def _definitions(law, error_pose, point, backend):
+    """{name: (arguments, expressions)} of every function of one configuration."""
+    torques, tau_symbols, tau_coefficients = _hoist(torque_expressions(), (*_U, *ARGS[3:5]), "c_tau")
+    rates, nu_symbols, nu_coefficients = _hoist(dynamics_expressions(), _NU_ARGS, "c_nu")
+    law_outputs = law_expressions(law, error_pose)
+    u = dict(zip(_U, law_outputs[:2]))
+    to_plant = dict(zip(PARAMETERS, _PLANT))
+    kinematics = [e.xreplace(to_plant) for e in kinematic_expressions(point)]
+    stage_args = ARGS + PARAMETERS + GAINS + tau_symbols + _PLANT
+    commanded = [e.xreplace(u) for e in torques]
+    defs = {
+        "stage": (stage_args, [*kinematics, *law_outputs, *commanded]),
+        "torques": ((*_U, *ARGS[3:5], *tau_symbols), torques),
+        "rates": (_RATE_ARGS + _PLANT, kinematics),
+        "nu_dot": (_NU_ARGS + nu_symbols, rates),
+        "reference_rates": (_REF_ARGS, reference_expressions()),
+        "torque_coefficients": (PARAMETERS, tau_coefficients),
+        "dynamics_coefficients": (PARAMETERS, nu_coefficients),
+    }
+    if backend == "math" and law != "point_A":
+        nu_dot = [e.xreplace(dict(zip(_NU_ARGS[2:], commanded))) for e in rates]
+        defs["field"] = (stage_args + nu_symbols,
+                         [*kinematics[:3], *nu_dot, *kinematics[3:], *reference_expressions()])
+        defs["fd_law"] = (_FD_ARGS + GAINS, finite_difference_expressions(law))
+    return defs
+
+
+# --- the generated functions and their cache --------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class LoopFunctions:
+    """The generated functions of one configuration (see the module docstring).
+
+    stage(*ARGS, *controller parameters and gains, *torque coefficients, *plant parameters)
+        -> STAGE_OUTPUTS: the plant's kinematic rates, the law (u1, u2, x_e, y_e, phi_e, e4, e5),
+           the torques (11) it commands
+    torques(u1, u2, v, omega, *torque coefficients) -> (tau_R, tau_L)        (11)
+    rates(phi, v, omega, *plant parameters) -> (x', y', phi', theta_R', theta_L')   q' = S nu
+    nu_dot(v, omega, tau_R, tau_L, *dynamics coefficients) -> (v', omega')    (10)
+    reference_rates(phi_r, v_r, omega_r) -> (x_r', y_r', phi_r')
+    torque_coefficients(*parameters), dynamics_coefficients(*parameters)
+    field (math backend, laws (27)): the closed loop of one robot with a perfect model, the rates
+        in ddmr.simulate's STATE_NAMES order: field(*stage arguments, *dynamics coefficients)
+    fd_law (math backend, laws (27)): (26) with measured error rates,
+        fd_law(x_e, y_e, phi_e, x_e', y_e', phi_e', v, omega, v_r, omega_r, v_r', omega_r', *gains)
+    """
+
+    law: str
+    error_pose: str
+    point: str
+    backend: str
+    stage: object
+    torques: object
+    rates: object
+    nu_dot: object
+    reference_rates: object
+    torque_coefficients: object
+    dynamics_coefficients: object
+    field: object = None
+    fd_law: object = None
+
+    def arguments(self, controller, plant=None):
+        """(stage arguments, dynamics coefficients) for RobotParameters (or mappings of values or
+        arrays by field name): what follows ARGS in stage() and field()."""
+        plant = controller if plant is None else plant
+        c_values = [_value(controller, s.name) for s in PARAMETERS]
+        gains = [_value(controller, s.name) for s in GAINS]
+        p_values = [_value(plant, s.name) for s in PARAMETERS]
+        tau = [_scalar(c) for c in self.torque_coefficients(*c_values)]
+        nu = [_scalar(c) for c in self.dynamics_coefficients(*p_values)]
+        return tuple(c_values + gains + tau + p_values), tuple(nu)
+
+
+def _value(params, name):
+    return params[name] if isinstance(params, dict) else getattr(params, name)
+
+
+def _scalar(value):
+    """A coefficient as a Python float when it is one number (fast in the math backend)."""
+    return float(value) if np.ndim(value) == 0 else value
+
+
+def cache_dir():
+    """Where the generated source is cached (None: the cache is off)."""
+    if os.environ.get("DDMR_CACHE", "").lower() in ("off", "0", "no"):
+        return None
+    if os.environ.get("DDMR_CACHE_DIR"):
+        return pathlib.Path(os.environ["DDMR_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache"
+    return pathlib.Path(base) / "ddmr"
+
+
+@functools.lru_cache(maxsize=None)
+def source_key():
+    """Hash of everything the generated code depends on: ddmr's sources and SymPy's version."""
+    digest = hashlib.sha256(f"{sp.__version__} {sys.version_info[:2]}".encode())
+    for path in sorted(pathlib.Path(__file__).parent.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:32]
+
+
+@functools.lru_cache(maxsize=None)
+def _namespace(backend):
+    """The globals lambdify gives a function of this backend (to run cached source in)."""
+    return dict(sp.lambdify((), 0, modules=backend).__globals__)
+
+
+def _compile(sources, backend):
+    functions = {}
+    for name, source in sources.items():
+        namespace = dict(_namespace(backend))
+        exec(compile(source, f"<ddmr.numeric {name}>", "exec"), namespace)   # noqa: S102
+        functions[name] = namespace["_lambdifygenerated"]
+    return functions
+
+
+def _read_cache(path, key, names):
+    """The cached sources at path, or None if absent, unreadable, stale or incomplete."""
+    try:
+        entry = json.loads(path.read_text())
+        if entry["key"] != key or set(entry["sources"]) != set(names):
+            return None
+        return {name: str(entry["sources"][name]) for name in names}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _write_cache(path, key, sources):
+    """Write atomically (temporary file in the same folder, then rename): concurrent writers
+    each rename a whole file, and a reader never sees half of one."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        with os.fdopen(fd, "w") as handle:
+            json.dump({"key": key, "sources": sources}, handle)
+        os.replace(tmp, path)
+    except OSError:
+        pass   # a read-only or full cache folder only costs the next process a rebuild
+
+
+def _generate(law, error_pose, point, backend):
+    """{name: generated source}: the symbolic build, then lambdify (cse=True) of each function."""
+    sources = {}
+    for name, (args, exprs) in _definitions(law, error_pose, point, backend).items():
+        function = sp.lambdify(args, tuple(exprs), modules=backend, cse=True)
+        sources[name] = inspect.getsource(function)
+    return sources
+
+
+@functools.lru_cache(maxsize=None)
+def loop_functions(law="corrected", error_pose="corrected", point="C", backend="numpy"):
+    """The LoopFunctions of one configuration: from the disk cache if it holds this code's
+    version of them, else built from the symbolic model and law (and cached)."""
+    choice("law", law, LAWS)
+    choice("error_pose", error_pose, ERROR_POSES)
+    choice("plant_point", point, PLANT_POINTS)
+    choice("backend", backend, BACKENDS)
+    if law == "point_A" and error_pose != "corrected":
+        raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
+    folder, key = cache_dir(), source_key()
+    names = list(_definitions_names(law, backend))
+    path = None if folder is None else folder / f"{law}-{error_pose}-{point}-{backend}.json"
+    sources = None if path is None else _read_cache(path, key, names)
+    functions = None
+    if sources is not None:
+        try:
+            functions = _compile(sources, backend)
+        except Exception:   # a damaged entry: rebuilt below, never used
+            functions = None
+    if functions is None:
+        sources = _generate(law, error_pose, point, backend)
+        functions = _compile(sources, backend)
+        if path is not None:
+            _write_cache(path, key, sources)
+    return LoopFunctions(law=law, error_pose=error_pose, point=point, backend=backend, **functions)
+
+
+def _definitions_names(law, backend):
+    names = ["stage", "torques", "rates", "nu_dot", "reference_rates", "torque_coefficients",
+             "dynamics_coefficients"]
+    if backend == "math" and law != "point_A":
+        names += ["field", "fd_law"]
+    return names
+
+
+def controller_expressions(law="corrected", error_pose="corrected"):
+    """[u1, u2, x_e, y_e, phi_e, e4, e5, tau_R, tau_L]: the law, then the torques (11) it commands,
+    in ARGS, the parameters and the gains (what `stage` computes after the kinematic rates)."""
+    outputs = law_expressions(law, error_pose)
+    u = dict(zip(_U, outputs[:2]))
+    return outputs + tuple(e.xreplace(u) for e in torque_expressions())
+
+
+def parameter_values(params):
+    """The robot parameters of a RobotParameters, in the order of ddmr.symbols.PARAMETERS."""
+    return tuple(_value(params, s.name) for s in PARAMETERS)
+
+
+def controller(params, law="corrected", error_pose="corrected"):
+    """The controller alone, scalar: f(*ARGS) -> (u1, u2, x_e, y_e, phi_e, e4, e5, tau_R, tau_L),
+    the law and the torques (11) it commands for a robot with `params` (phi_e modulo 2 pi)."""
+    functions = loop_functions(law, error_pose, "C", "math")
+    stage_args, _ = functions.arguments(params)
+
+    def control(*state):
+        out = functions.stage(*state, *stage_args)
+        return (*out[5:9], float(ctl.wrap_angle(out[9])), *out[10:14])
+    return control
+
+
+def plant_rates(params, point="C"):
+    """q' = S(q) nu of the plant, scalar: f(phi, v, omega) -> (x', y', phi', theta_R', theta_L')."""
+    functions = loop_functions("corrected", "corrected", point, "math")
+    values = parameter_values(params)
+    return lambda phi_, v_, omega_: functions.rates(phi_, v_, omega_, *values)
