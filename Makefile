@@ -8,11 +8,18 @@ NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/
 
 .PHONY: reproduce test bench clean-venv
 
+# uv installs the same == pins as pip, in a few seconds instead of about 45; pip is the fallback
+# (for example where uv cannot reach the index).  uv's own version is pinned in environment.txt.
+UV_PIN := $(shell grep -i '^uv==' environment.txt)
 $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt
-	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -r environment-nodeps.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check $(UV_PIN) \
+	  && $(VENV)/bin/uv pip install --quiet --python $(PY) -r environment.txt \
+	  && $(VENV)/bin/uv pip install --quiet --python $(PY) --no-deps -r environment-nodeps.txt \
+	  || { echo "uv did not install the environment; installing it with pip"; \
+	       $(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt \
+	       && $(PY) -m pip install --quiet --disable-pip-version-check --no-deps -r environment-nodeps.txt; }
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
 	touch $(STAMP)
 
