@@ -1,0 +1,35 @@
+"""Sphinx configuration of the book (`make book`): the repository as a static site, offline.
+
+The source folder is the repository itself, so every relative link that works on GitHub works
+here too.  The notebooks are shown with their committed outputs; nothing is executed, and
+nothing is fetched from the internet when building or reading (MathJax comes from the PyPI
+package sphinx-mathjax-offline; no CDN, no thebe, no widget scripts).
+"""
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+
+project = "ddmr: Mao and Dai's differential-drive robot, rederived and reproduced"
+author = "the ddmr contributors"
+root_doc = "README"
+extensions = ["myst_nb", "sphinx-mathjax-offline", "ddmr_book"]
+
+# Only these sources are pages; the toctree of them is added by ddmr_book (globs, name order).
+include_patterns = ["README.md", "paper_errata.md", "benchmarks/README.md",
+                    "derivations/*.ipynb", "reproduce/*.ipynb", "extensions/*.ipynb"]
+exclude_patterns = ["_build", ".venv", "**/.ipynb_checkpoints"]
+
+# The committed outputs are what the reader sees (nbval checks them); never re-execute.
+nb_execution_mode = "off"
+# No require.js or widget manager from a CDN (the notebooks have no widgets).
+nb_ipywidgets_js = {}
+# Links such as README.md#performance point at headings, as on GitHub.
+myst_heading_anchors = 3
+
+html_theme = "sphinx_book_theme"
+html_title = "ddmr"
+html_theme_options = {"show_toc_level": 2}
+html_last_updated_fmt = None
+html_copy_source = False
+html_show_sourcelink = False
