@@ -113,3 +113,28 @@ def test_gif_frames_timing_white_background_and_same_bytes_twice(tmp_path):
 def test_write_animation_rejects_a_path_that_is_not_a_gif(tmp_path):
     with pytest.raises(ValueError, match="must end in .gif"):
         animation.write_animation(_run(), tmp_path / "robot.png")
+
+
+def test_shared_palette_keeps_white_exact(tmp_path):
+    """Frames nearly all light greys (as antialiasing makes), white only in a strip: median cut
+    alone gives no exact white; the writer keeps the white exactly white."""
+    fig = plt.figure(figsize=(2, 2), dpi=50)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    shades = np.tile(np.linspace(0.9, 1.0, 64), (64, 1))
+    image = ax.imshow(shades, cmap="gray", vmin=0, vmax=1, aspect="auto", extent=(0, 0.95, 0, 1))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    path = tmp_path / "shades.gif"
+    writer = animation.SharedPalettePillowWriter(fps=2, colors=8)
+    with writer.saving(fig, path, 50):
+        for shift in range(3):
+            image.set_data(np.roll(shades, 8 * shift, axis=1))
+            writer.grab_frame()
+    plt.close(fig)
+    with Image.open(path) as gif:
+        assert gif.n_frames == 3
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            frame = gif.convert("RGB")
+            assert frame.getpixel((frame.width - 1, 0)) == (255, 255, 255)
