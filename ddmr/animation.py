@@ -224,6 +224,10 @@ def write_animation(sim, path=None, step=FRAME_STEP, dpi=72):
                 for k in range(len(indices)):
                     update(k)
                     writer.grab_frame()
+            # mkstemp makes the file private (0600); give it the permissions of a normal file.
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(temporary, 0o666 & ~umask)
             os.replace(temporary, path)
         finally:
             plt.close(fig)
