@@ -1,4 +1,5 @@
-# The two commands of the README: `make reproduce` and `make test`.
+# The two commands of the README: `make reproduce` and `make test`; and the book: `make book`,
+# `make test-book`.
 # Both build .venv from environment.txt when it is missing or older than it.
 PYTHON ?= python3
 VENV := .venv
@@ -6,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test bench clean-venv
+.PHONY: reproduce test bench book test-book clean-venv
 
 $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	rm -rf $(VENV)
@@ -28,6 +29,21 @@ test: $(STAMP)
 # Performance side by side (issue 8): writes benchmarks/results.json and prints a table (< 3 min).
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
+
+# The repository as a static site in _build/html/ (issue 13): the committed notebooks, not
+# executed; every warning an error.  Built from scratch each time, so no warning is hidden by a
+# cached page.
+BOOK_OUT := _build/html
+book: $(STAMP)
+	rm -rf $(BOOK_OUT) _build/doctrees _build/screenshots
+	$(PY) -m sphinx -b html -c book -d _build/doctrees -W --keep-going -q . $(BOOK_OUT)
+
+# The book in a real browser: Playwright (PyPI) driving Debian's Chromium.
+CHROMIUM ?= $(shell command -v chromium || echo /usr/bin/chromium)
+test-book: book
+	@test -x "$(CHROMIUM)" || { echo "make test-book needs Chromium: install Debian's package" \
+		"'chromium' (apt-get install -y chromium), or set CHROMIUM=/path/to/chromium" >&2; exit 1; }
+	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q book/tests
 
 clean-venv:
 	rm -rf $(VENV)

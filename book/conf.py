@@ -30,6 +30,8 @@ myst_heading_anchors = 3
 html_theme = "sphinx_book_theme"
 html_title = "ddmr"
 html_theme_options = {"show_toc_level": 2}
-html_last_updated_fmt = None
-html_copy_source = False
+# The theme's light/dark switch starts from the reader's system setting (without it the theme
+# logs a console error on the first page it shows).
+html_context = {"default_mode": "auto"}
+# The sources are copied, so the theme's download button gives the .md or .ipynb.
 html_show_sourcelink = False

@@ -11,6 +11,7 @@ scenario    Sec. V's reference and initial conditions (the main scenario), state
 simulate    the closed loop of Sec. V with solve_ivp, key numbers, the readings of Sec. V
 figures     Figs 3-9 and the comparison figures (imports matplotlib; import it explicitly)
 plotting    one figure style, deterministic SVG/PNG saving
+animation   the robot drawn to scale, moving: a byte-stable GIF (imports matplotlib)
 """
 from . import control, dynamics, kinematics, scenario, simulate
 from .parameters import TABLE_I, RobotParameters
