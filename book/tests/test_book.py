@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import pathlib
+import re
 import urllib.parse
 
 import pytest
@@ -49,6 +50,9 @@ def test_no_raw_tex_and_no_mathjax_error(records, name):
     assert not left, f"raw TeX in the page's text: {left}"
     assert record.untypeset == 0, f"{record.untypeset} math elements were not typeset"
     assert not record.math_errors, f"MathJax errors: {record.math_errors}"
+    # The page names one MathJax entry point; its ~90 components load on demand, not as tags.
+    tags = re.findall(r'<script[^>]*src="[^"]*mathjax[^"]*"', (SITE / name).read_text("utf-8"))
+    assert len(tags) <= 1, f"{len(tags)} MathJax script tags: {tags[:3]}"
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS)
