@@ -21,6 +21,7 @@ batch           many closed loops at once, as numpy arrays
 reproduction    the comparison with Sec. V: key numbers, readings, verdicts, tables
 plotting        one figure style, deterministic SVG/PNG saving, atomic writes
 figures         Figs 3-9 and the comparison figures (imports matplotlib; import it explicitly)
+animation       the robot drawn to scale, moving: a byte-stable GIF (imports matplotlib)
 contact_model   the robot in MuJoCo (imports mujoco; import it explicitly)
 """
 from . import control, dynamics, kinematics, scenario, simulate
