@@ -27,7 +27,7 @@ from matplotlib.patches import Polygon
 from matplotlib.ticker import MultipleLocator
 from PIL import Image
 
-from .plotting import FIGURES_DIR, apply_style
+from .plotting import apply_style, figures_dir
 
 #: A wheel's drawn width as a fraction of its radius R (Table I has no wheel width).
 WHEEL_WIDTH_RATIO = 0.6
@@ -210,7 +210,7 @@ def write_animation(sim, path=None, step=FRAME_STEP, dpi=72):
     Default path: figures/robot_animation.gif.  Written to a temporary file beside it and renamed,
     so an interrupted run never leaves half a GIF.
     """
-    path = pathlib.Path(path) if path is not None else FIGURES_DIR / "robot_animation.gif"
+    path = pathlib.Path(path) if path is not None else figures_dir() / "robot_animation.gif"
     if path.suffix != ".gif":
         raise ValueError(f"path must end in .gif, got {str(path)!r}")
     path.parent.mkdir(parents=True, exist_ok=True)

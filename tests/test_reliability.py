@@ -227,3 +227,15 @@ def test_vector_field_names_the_law_argument():
     from ddmr import numeric
     with pytest.raises(ValueError, match="^law must be"):
         numeric.loop_functions(law="foo")
+
+
+def test_written_files_are_not_private(tmp_path):
+    # the temporary file behind an atomic write is created 0600; the file it becomes must not be
+    path = plotting.write_text(tmp_path / "k.json", "{}\n")
+    assert path.stat().st_mode & 0o044 == 0o044 & ~_umask()
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -65,6 +65,7 @@ def write(nb, path: pathlib.Path):
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             nbformat.write(nb, handle)
+        os.chmod(tmp, os.stat(path).st_mode & 0o777)   # the notebook keeps its permissions
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
