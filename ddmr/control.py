@@ -28,8 +28,8 @@ from sympy.physics.mechanics import dynamicsymbols
 from .parameters import RobotParameters
 from .symbols import d, k1, k2, k3, k4, omega, phi, substitutions, v, x, y
 
-#: The time inside the dynamicsymbols (ddmr.symbols.t is a different, real Symbol).
-t = dynamicsymbols._t  # the same symbol as ddmr.symbols.t
+#: Time: the symbol the dynamicsymbols below depend on, the very object ddmr.symbols.t is.
+t = dynamicsymbols._t
 
 #: The reference trajectory: pose (x_r, y_r, phi_r) and velocities (v_r, omega_r), with
 #: x_r' = v_r cos phi_r, y_r' = v_r sin phi_r, phi_r' = omega_r (Sec. IV.A).
