@@ -1,5 +1,10 @@
-"""Every step of a derivation notebook can be lifted: it runs with only the import cell and the
-steps its first line names, in a fresh namespace (issue 16; layout in tools/cells.py)."""
+"""Every step of a derivation notebook can be lifted, and its exercise version asks for work.
+
+Per notebook, one test (so that the steps run once): every step runs with only the import cell
+and the steps its first line names, in a fresh namespace; and every step with a solution region,
+as `make exercises` writes it (nbgrader's stub in place of the region), fails there, while with
+the region simply deleted its checks fail.  Layout: tools/cells.py; the exercise tool itself is
+tested in tests/test_exercises.py.  (issue 16)"""
 import importlib.util
 import pathlib
 import sys
@@ -10,6 +15,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 _spec = importlib.util.spec_from_file_location("cells", ROOT / "tools" / "cells.py")
 cells = sys.modules.setdefault("cells", importlib.util.module_from_spec(_spec))
 _spec.loader.exec_module(cells)
+_spec = importlib.util.spec_from_file_location("exercises", ROOT / "tools" / "exercises.py")
+exercises = sys.modules.setdefault("exercises", importlib.util.module_from_spec(_spec))
+_spec.loader.exec_module(exercises)
 
 NOTEBOOKS = sorted((ROOT / "derivations").glob("*.ipynb"))
 
@@ -26,7 +34,7 @@ def figures_elsewhere(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_every_step_runs_with_only_what_it_names(path):
+def test_steps_lift_and_exercises_need_their_solutions(path):
     notebook = cells.parse(path)  # raises StructureError naming the cell on a bad layout
     assert notebook.steps, f"{path.name} has no step cells"
     runner = cells.StepRunner(notebook)
@@ -37,6 +45,23 @@ def test_every_step_runs_with_only_what_it_names(path):
             failures.append(f"step {step.name!r} (cell {step.index}) failed with only "
                             f"{list(runner.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")
     assert not failures, "\n\n".join(failures)
+
+    # The exercise version: each stripped step stops at nbgrader's stub, and needs its solution.
+    import nbformat
+
+    source = nbformat.read(path, as_version=4)
+    student = exercises.student_version(source)
+    by_index = {step.index: step for step in notebook.steps}
+    stripped = exercises.stripped_cells(source, student)
+    assert sorted(stripped) == sorted(s.index for s in notebook.steps if s.has_solution)
+    for index in stripped:
+        step, exercise = by_index[index], student.cells[index].source
+        assert exercises.STUB in exercise and cells.BEGIN not in exercise
+        outcome = runner.run(step, exercise)
+        assert isinstance(outcome.error, NotImplementedError), (
+            f"{path.name}, step {step.name!r}: the exercise did not stop at the stub:\n{outcome.text}")
+        empty = runner.run(step, exercise.replace(exercises.STUB, "pass"))
+        assert not empty.ok, f"{path.name}, step {step.name!r}: its checks pass without the solution"
 
 
 def test_layout_errors_name_the_cell(tmp_path):

@@ -10,8 +10,8 @@ the import cell).  Its derivation lines sit between `### BEGIN SOLUTION` and
 `### END SOLUTION` (nbgrader's markers); the asserts that check them sit outside.
 
 parse(path)             the import cell and the steps of a notebook, with their structure checked
-StepRunner(notebook)    runs a step with only the import cell and the steps it names, each run in
-                        a fresh namespace (the namespaces of shared prefixes are reused as copies)
+StepRunner(notebook)    runs a step with only the import cell and the steps it names, in a fresh
+                        namespace
 
 Used by tests/test_steps.py, tests/test_exercises.py and tools/exercises.py.
 """
@@ -144,39 +144,56 @@ def execute(source: str, namespace: dict, label: str) -> Outcome:
 
 
 class StepRunner:
-    """Runs steps of one notebook, each with only the import cell and the steps it names."""
+    """Runs steps of one notebook, each with only the import cell and the steps it names.
+
+    A step runs in a fresh namespace that holds the import cell's names and the names defined by
+    each step it names, in notebook order.  Those names come from running each named step the
+    same way (with only the steps *it* names), once: since a step must name every step it needs,
+    that is what running the named cells in order would give, at the cost of one pass.
+    """
 
     def __init__(self, notebook: Notebook):
         self.notebook = notebook
-        self._prefixes = {}
+        self._imports = None
+        self._outputs = {}
 
-    def _namespace(self, names: tuple) -> dict:
-        """The namespace after the import cell and the named steps, in notebook order."""
-        if names not in self._prefixes:
-            if names:
-                base = self._namespace(names[:-1])
-                namespace = _copy(base)
-                step = self.notebook.step(names[-1])
-                outcome = execute(step.source, namespace, f"{self.notebook.path.name}:{step.name}")
-                if not outcome.ok:
-                    raise RuntimeError(f"step {step.name!r}, needed by a later step, failed when run "
-                                       f"after {list(names[:-1]) or 'the import cell'}:\n{outcome.text}")
-            else:
-                namespace = {"__name__": "__main__"}
-                outcome = execute(self.notebook.imports, namespace, f"{self.notebook.path.name}:imports")
-                if not outcome.ok:
-                    raise RuntimeError(f"the import cell failed:\n{outcome.text}")
-            self._prefixes[names] = namespace
-        return self._prefixes[names]
+    def _import_namespace(self) -> dict:
+        if self._imports is None:
+            namespace = {"__name__": "__main__"}
+            outcome = execute(self.notebook.imports, namespace, f"{self.notebook.path.name}:imports")
+            if not outcome.ok:
+                raise RuntimeError(f"the import cell failed:\n{outcome.text}")
+            self._imports = namespace
+        return self._imports
 
     def prerequisites(self, step: Step) -> tuple:
         order = [s.name for s in self.notebook.steps]
         return tuple(sorted(step.needs, key=order.index))
 
+    def namespace(self, step: Step) -> dict:
+        """A fresh namespace: the import cell's names and those the named steps define."""
+        namespace = _copy(self._import_namespace())
+        for name in self.prerequisites(step):
+            namespace.update(_copy(self._output(self.notebook.step(name), needed_by=step)))
+        return namespace
+
+    def _output(self, step: Step, needed_by: Step) -> dict:
+        """The names a step defines (or rebinds), when run with only the steps it names."""
+        if step.name not in self._outputs:
+            before = self.namespace(step)
+            namespace = dict(before)
+            outcome = execute(step.source, namespace, f"{self.notebook.path.name}:{step.name}")
+            if not outcome.ok:
+                raise RuntimeError(f"step {step.name!r}, needed by {needed_by.name!r}, failed when run "
+                                   f"with {list(self.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")
+            self._outputs[step.name] = {k: v for k, v in namespace.items()
+                                        if k not in before or before[k] is not v}
+        return self._outputs[step.name]
+
     def run(self, step: Step, source: str | None = None) -> Outcome:
         """Run `source` (the step's own by default) after the import cell and the steps it names."""
         try:
-            namespace = _copy(self._namespace(self.prerequisites(step)))
+            namespace = self.namespace(step)
         except RuntimeError as error:
             return Outcome(error, str(error))
         return execute(step.source if source is None else source, namespace,

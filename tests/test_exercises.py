@@ -1,0 +1,57 @@
+"""`make exercises` (tools/exercises.py) writes student versions of the derivation notebooks:
+nbgrader's stub in place of each solution region, the checks kept, nothing else changed.
+(That each stripped step then fails, and needs its solution, is checked per notebook in
+tests/test_steps.py, which runs the steps once for both purposes.)"""
+import importlib.util
+import pathlib
+import sys
+
+import nbformat
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+_spec = importlib.util.spec_from_file_location("exercises", ROOT / "tools" / "exercises.py")
+exercises = sys.modules.setdefault("exercises", importlib.util.module_from_spec(_spec))
+_spec.loader.exec_module(exercises)
+
+NOTEBOOKS = sorted((ROOT / "derivations").glob("*.ipynb"))
+BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exercises")
+    before = {p: p.read_bytes() for p in NOTEBOOKS}
+    paths = exercises.write(NOTEBOOKS, out)
+    assert {p: p.read_bytes() for p in NOTEBOOKS} == before, "the tool changed a source notebook"
+    return dict(zip(NOTEBOOKS, paths))
+
+
+def test_one_exercise_per_derivation_notebook(written):
+    assert [p.name for p in written.values()] == [p.name for p in NOTEBOOKS]
+    assert sum(len(exercises.stripped_cells(nbformat.read(src, 4), nbformat.read(dst, 4)))
+               for src, dst in written.items()) >= 40  # the derivations are mostly exercises
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_solutions_replaced_checks_kept(written, path):
+    source, student = nbformat.read(path, 4), nbformat.read(written[path], 4)
+    nbformat.validate(student)
+    assert len(source.cells) == len(student.cells)
+    for full, exercise in zip(source.cells, student.cells):
+        if BEGIN not in full.source:
+            assert exercise.source == full.source  # a cell without a solution is untouched
+            continue
+        assert BEGIN not in exercise.source and END not in exercise.source
+        assert exercise.source.count(exercises.STUB) == full.source.count(BEGIN)
+        kept = [line for line in full.source.splitlines() if line.lstrip().startswith("assert")]
+        solution = full.source.split(BEGIN)[1].split(END)[0]
+        assert kept and all(line in exercise.source for line in kept if line not in solution)
+        assert not any(line.lstrip().startswith("assert") for line in solution.splitlines()), (
+            "a check inside a solution region would be stripped with it")
+    assert all(cell.get("outputs", []) == [] for cell in student.cells if cell.cell_type == "code")
+
+
+def test_a_missing_notebook_is_named(tmp_path):
+    with pytest.raises(SystemExit, match="no such notebook: nowhere.ipynb"):
+        exercises.main(["--out", str(tmp_path), "nowhere.ipynb"])
