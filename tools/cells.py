@@ -24,6 +24,7 @@ import json
 import pathlib
 import re
 import traceback
+import types
 
 HEADER = re.compile(r"^# step: (?P<name>[A-Za-z0-9_-]+)(?: \| needs: (?P<needs>[A-Za-z0-9_, -]+))?\s*$")
 BEGIN, END = "### BEGIN SOLUTION", "### END SOLUTION"
@@ -125,6 +126,16 @@ def _copy(namespace: dict) -> dict:
     return out
 
 
+def _changed_in_place(snapshot, value) -> bool:
+    """True when a container differs from the copy taken before the step ran."""
+    if snapshot is value:
+        return False
+    try:
+        return bool(snapshot != value)
+    except Exception:  # noqa: BLE001 - elements that do not compare (arrays): assume changed
+        return True
+
+
 @dataclasses.dataclass
 class Outcome:
     error: BaseException | None
@@ -175,19 +186,25 @@ class StepRunner:
         namespace = _copy(self._import_namespace())
         for name in self.prerequisites(step):
             namespace.update(_copy(self._output(self.notebook.step(name), needed_by=step)))
+        for key, value in namespace.items():  # a function a step defined sees this namespace,
+            if (isinstance(value, types.FunctionType) and value.__globals__ is not namespace
+                    and value.__globals__.get("__name__") == "__main__"):  # as in one notebook
+                namespace[key] = types.FunctionType(value.__code__, namespace, value.__name__,
+                                                    value.__defaults__, value.__closure__)
         return namespace
 
     def _output(self, step: Step, needed_by: Step) -> dict:
         """The names a step defines (or rebinds), when run with only the steps it names."""
         if step.name not in self._outputs:
-            before = self.namespace(step)
-            namespace = dict(before)
+            namespace = self.namespace(step)
+            before, snapshot = dict(namespace), _copy(namespace)  # snapshot: to see in-place changes
             outcome = execute(step.source, namespace, f"{self.notebook.path.name}:{step.name}")
             if not outcome.ok:
                 raise RuntimeError(f"step {step.name!r}, needed by {needed_by.name!r}, failed when run "
                                    f"with {list(self.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")
-            self._outputs[step.name] = {k: v for k, v in namespace.items()
-                                        if k not in before or before[k] is not v}
+            self._outputs[step.name] = {
+                k: v for k, v in namespace.items()
+                if k not in before or before[k] is not v or _changed_in_place(snapshot[k], v)}
         return self._outputs[step.name]
 
     def run(self, step: Step, source: str | None = None) -> Outcome:
