@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test bench clean-venv
+.PHONY: reproduce test bench mutate exercises clean-venv
 
 $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	rm -rf $(VENV)
@@ -28,6 +28,16 @@ test: $(STAMP)
 # Performance side by side (issue 8): writes benchmarks/results.json and prints a table (< 3 min).
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
+
+# Mutation testing of the derivations (issue 16): each mutation of ddmr or of a printed equation,
+# in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
+mutate: $(STAMP)
+	$(PY) tools/mutate.py
+
+# Student versions of the derivation notebooks in exercises/ (not committed): nbgrader's stub in
+# place of each solution region, the checks kept.
+exercises: $(STAMP)
+	$(PY) tools/exercises.py --out exercises
 
 clean-venv:
 	rm -rf $(VENV)

@@ -1,0 +1,320 @@
+"""Mutation testing of the derivations: `make mutate`.
+
+Usage: python tools/mutate.py [--jobs N] [--only NAME ...] [--list]
+
+Each mutation changes one thing, in a temporary copy: a line of `ddmr` (a sign, a factor, the
+geometry about A or C, the law, the error model) or a printed equation typed in a derivation
+notebook.  The notebook of that section (a few mutations name two) is then executed top to
+bottom, the way a student runs it, against the mutated copy (PYTHONPATH points at it; the run
+happens in the temporary folder, so figures land there), and the mutation counts as caught only
+if the first cell that fails, fails on an `assert`.  A notebook that runs green, or fails with
+another exception, is reported as not caught; nbval's comparison of outputs plays no part.
+
+First the unmutated notebooks run the same way, and must pass.  The tracked files are never
+written; the temporary folder is removed on exit, Ctrl-C included.  Exit status 1 when a
+mutation is not caught.  About 2-4 minutes on 2 cores.
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import dataclasses
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DERIVATIONS = "derivations"
+NB = {n: f"{DERIVATIONS}/{n}.ipynb" for n in (
+    "00_parameters", "01_kinematics_and_constraints", "02_dynamics_about_A", "03_dynamics_about_C",
+    "04_A_versus_C_and_crosscheck", "05_error_dynamics", "06_backstepping_law", "07_stability_proof")}
+
+
+@dataclasses.dataclass(frozen=True)
+class Mutation:
+    name: str
+    target: str      # "ddmr/FILE.py", or "NOTEBOOK_KEY:STEP" for a printed equation in a step cell
+    old: str         # must occur exactly once in the target
+    new: str
+    notebooks: tuple  # keys of NB: the section(s) that must catch it
+
+
+def M(name, target, old, new, *notebooks):
+    return Mutation(name, target, old, new, notebooks)
+
+
+MUTATIONS = (
+    # --- ddmr: geometry, kinematics ------------------------------------------------------------
+    M("A behind C (coordinates of A)", "ddmr/kinematics.py",
+      "C = A - d * heading()", "C = A + d * heading()", "01_kinematics_and_constraints"),
+    M("A behind C (coordinates of C)", "ddmr/kinematics.py",
+      "A = C + d * heading()", "A = C - d * heading()",
+      "01_kinematics_and_constraints", "03_dynamics_about_C"),
+    M("wheels swapped", "ddmr/kinematics.py",
+      '"P_R": C - L * lateral(), "P_L": C + L * lateral()',
+      '"P_R": C + L * lateral(), "P_L": C - L * lateral()', "01_kinematics_and_constraints"),
+    M("rolling sign", "ddmr/kinematics.py",
+      'e.dot(vel["P_R"]) - R * theta_R.diff(t)', 'e.dot(vel["P_R"]) + R * theta_R.diff(t)',
+      "01_kinematics_and_constraints"),
+    M("lateral constraint on A, not C", "ddmr/kinematics.py",
+      'rows = [n.dot(vel["C"]),', 'rows = [n.dot(vel["A"]),', "01_kinematics_and_constraints"),
+    M("coordinate change swaps the wheels", "ddmr/kinematics.py",
+      "q_target = sp.ImmutableMatrix([pos[0], pos[1], phi, theta_R, theta_L])",
+      "q_target = sp.ImmutableMatrix([pos[0], pos[1], phi, theta_L, theta_R])",
+      "01_kinematics_and_constraints", "04_A_versus_C_and_crosscheck"),
+    # --- ddmr: parameters, dynamics --------------------------------------------------------------
+    M("I: factor 2 on the wheels dropped", "ddmr/parameters.py",
+      "self.I_a + 2 * self.m_w * (self.d**2 + self.L**2)", "self.I_a + self.m_w * (self.d**2 + self.L**2)",
+      "00_parameters"),
+    M("I_C: m_w for m_a", "ddmr/parameters.py",
+      "self.I_a + self.m_a * self.d**2", "self.I_a + self.m_w * self.d**2", "03_dynamics_about_C"),
+    M("kinetic energy: I_a without 1/2", "ddmr/dynamics.py",
+      "I_a * phid**2 / 2", "I_a * phid**2", "02_dynamics_about_A"),
+    M("kinetic energy: one I_m", "ddmr/dynamics.py",
+      "2 * I_m * phid**2 / 2", "I_m * phid**2 / 2", "02_dynamics_about_A"),
+    M("Christoffel sign", "ddmr/dynamics.py",
+      "- M[i, j].diff(q[k])", "+ M[i, j].diff(q[k])", "02_dynamics_about_A"),
+    M("power of the left torque", "ddmr/dynamics.py",
+      "power = tau_R * theta_R.diff(t) + tau_L * theta_L.diff(t)",
+      "power = tau_R * theta_R.diff(t) - tau_L * theta_L.diff(t)", "02_dynamics_about_A"),
+    M("reduced velocity terms", "ddmr/dynamics.py",
+      "(eqs.M * S_dot + eqs.V * S)", "(eqs.M * S_dot - eqs.V * S)",
+      "02_dynamics_about_A", "03_dynamics_about_C"),
+    M("torque law: sign of V_bar", "ddmr/dynamics.py",
+      "model.M_bar * u + model.V_bar * kin.nu_vector()", "model.M_bar * u - model.V_bar * kin.nu_vector()",
+      "02_dynamics_about_A"),
+    M("multipliers: sign", "ddmr/dynamics.py",
+      "sp.Matrix.vstack(sp.eye(3), sp.zeros(2, 3))", "sp.Matrix.vstack(-sp.eye(3), sp.zeros(2, 3))",
+      "02_dynamics_about_A"),
+    # --- ddmr: error model and law -----------------------------------------------------------------
+    M("rotation by -phi", "ddmr/control.py",
+      "[[c, -s, 0], [s, c, 0], [0, 0, 1]]", "[[c, s, 0], [-s, c, 0], [0, 0, 1]]", "05_error_dynamics"),
+    M("kinematics of A: sign of d", "ddmr/control.py",
+      '"A": (v * sp.cos(phi) - d * omega * sp.sin(phi)', '"A": (v * sp.cos(phi) + d * omega * sp.sin(phi)',
+      "05_error_dynamics"),
+    M("reference: y_r' with cos", "ddmr/control.py",
+      "y_r.diff(t): v_r * sp.sin(phi_r)", "y_r.diff(t): v_r * sp.cos(phi_r)", "05_error_dynamics"),
+    M("error model: inverse of (14)", "ddmr/control.py",
+      "back = {x_r: x + sp.cos(phi) * x_e - sp.sin(phi) * y_e,",
+      "back = {x_r: x + sp.cos(phi) * x_e + sp.sin(phi) * y_e,", "05_error_dynamics"),
+    M("virtual control: sign of y_e v_r", "ddmr/control.py",
+      "k2 * sp.sin(phi_e) + omega_r + y_e * v_r)", "k2 * sp.sin(phi_e) + omega_r - y_e * v_r)",
+      "06_backstepping_law"),
+    M("law: sign of k3", "ddmr/control.py",
+      "(u1, x_e + time_derivative(e4) + k3 * e4)", "(u1, x_e + time_derivative(e4) - k3 * e4)",
+      "06_backstepping_law", "07_stability_proof"),
+    M("law: factor on sin(phi_e)", "ddmr/control.py",
+      "(u2, sp.sin(phi_e) + time_derivative(e5) + k4 * e5)", "(u2, 2 * sp.sin(phi_e) + time_derivative(e5) + k4 * e5)",
+      "06_backstepping_law", "07_stability_proof"),
+    M("law: u1 and u2 swapped in the chain rule", "ddmr/control.py",
+      "replace.update({v.diff(t): u1, omega.diff(t): u2,", "replace.update({v.diff(t): u2, omega.diff(t): u1,",
+      "06_backstepping_law"),
+    M("V1: half the heading term", "ddmr/control.py",
+      "return x_e**2 / 2 + y_e**2 / 2 + 1 - sp.cos(phi_e)", "return x_e**2 / 2 + y_e**2 / 2 + (1 - sp.cos(phi_e)) / 2",
+      "06_backstepping_law", "07_stability_proof"),
+    M("V2: e4 without 1/2", "ddmr/control.py",
+      "return lyapunov_V1() + e4**2 / 2 + e5**2 / 2", "return lyapunov_V1() + e4**2 + e5**2 / 2",
+      "06_backstepping_law", "07_stability_proof"),
+    M("printed (27) made the corrected one", "ddmr/control.py",
+      "law1 = sp.expand(law1.subs(v_r_dot, v_r))", "law1 = sp.expand(law1)", "06_backstepping_law"),
+    # --- printed equations typed in the notebooks -----------------------------------------------
+    M("Table I's I", "00_parameters:printed_m_and_I", "0.4136", "0.4135", "00_parameters"),
+    M("(1) printed as corrected (E4 wrong)", "01_kinematics_and_constraints:printed_1",
+      "xd - d * phid * sp.sin(phi) + L", "xd + d * phid * sp.sin(phi) + L", "01_kinematics_and_constraints"),
+    M("(2): sign of L", "01_kinematics_and_constraints:printed_2",
+      "xd + d * phid * sp.sin(phi) - L", "xd + d * phid * sp.sin(phi) + L", "01_kinematics_and_constraints"),
+    M("(4) with +d (A behind, E46)", "01_kinematics_and_constraints:printed_4",
+      "[-sp.sin(phi), sp.cos(phi), -d, 0, 0]", "[-sp.sin(phi), sp.cos(phi), d, 0, 0]",
+      "01_kinematics_and_constraints"),
+    M("(6) with +d (A behind, E46)", "01_kinematics_and_constraints:printed_6",
+      "[[sp.cos(phi), -d * sp.sin(phi)],", "[[sp.cos(phi), d * sp.sin(phi)],", "01_kinematics_and_constraints"),
+    M("wheel rows of S swapped (E7)", "01_kinematics_and_constraints:wheel_rows",
+      "corrected_wheel_rows = sp.Matrix([[1 / R, L / R], [1 / R, -L / R]])",
+      "corrected_wheel_rows = sp.Matrix([[1 / R, -L / R], [1 / R, L / R]])", "01_kinematics_and_constraints"),
+    M("(9) row 3: coupling 2 m_w d halved", "02_dynamics_about_A:printed_9_rows_1_3",
+      "I * phidd + 2 * m_w * d * xdd", "I * phidd + m_w * d * xdd", "02_dynamics_about_A"),
+    M("(9) rows 4-5 without the square (E13 wrong)", "02_dynamics_about_A:printed_9_rows_4_5",
+      "[I_w * theta_R.diff(t, 2)**2 - tau_R, I_w * theta_L.diff(t, 2)**2 - tau_L]",
+      "[I_w * theta_R.diff(t, 2) - tau_R, I_w * theta_L.diff(t, 2) - tau_L]", "02_dynamics_about_A"),
+    M("V_hat: m_w term doubled", "02_dynamics_about_A:printed_hat",
+      "[[0, m * d * R**2 * phid / (2 * L) - m_w * d * R**2 * phid / L],",
+      "[[0, m * d * R**2 * phid / (2 * L) - 2 * m_w * d * R**2 * phid / L],", "02_dynamics_about_A"),
+    M("Delta: sign of the m_w term", "02_dynamics_about_A:printed_hat",
+      "- m_w * d**2 / L**2", "+ m_w * d**2 / L**2", "02_dynamics_about_A"),
+    M("Kane: C ahead of A", "04_A_versus_C_and_crosscheck:kane_setup",
+      'C_pt = A_pt.locatenew("C", -d * Bf.x)', 'C_pt = A_pt.locatenew("C", d * Bf.x)',
+      "04_A_versus_C_and_crosscheck"),
+    M("(14) printed as a rotation (E22 wrong)", "05_error_dynamics:printed_14",
+      "[sp.sin(phi), sp.cos(phi), 0],\n", "[-sp.sin(phi), sp.cos(phi), 0],\n", "05_error_dynamics"),
+    M("(15) printed with -d omega (E24 wrong)", "05_error_dynamics:printed_15",
+      "-x_e * omega + v_r * sp.sin(phi_e),", "-x_e * omega - d * omega + v_r * sp.sin(phi_e),",
+      "05_error_dynamics"),
+    M("(17) printed with phi_e' (E25 wrong)", "06_backstepping_law:printed_17_first",
+      "phie * sp.sin(phie)  # (17)", "phie.diff(t) * sp.sin(phie)  # (17)", "06_backstepping_law"),
+    M("(21) printed with v_r' (E29 wrong)", "06_backstepping_law:printed_21",
+      "k1 * xe.diff(t) + v_r * sp.cos(phie)", "k1 * xe.diff(t) + v_r.diff(t) * sp.cos(phie)",
+      "06_backstepping_law"),
+    M("(27) printed with v_r' (E33 wrong)", "06_backstepping_law:printed_27_typed",
+      "v_r * sp.cos(phi_e)) + v_r * sp.cos(phi_e)", "v_r * sp.cos(phi_e)) + v_r_dot * sp.cos(phi_e)",
+      "06_backstepping_law"),
+    M("(28): k3 term halved", "06_backstepping_law:printed_28",
+      "- k3 * e4**2 - k4 * e5**2", "- k3 * e4**2 / 2 - k4 * e5**2", "06_backstepping_law"),
+    M("(28) in 07: k3 doubled", "07_stability_proof:lyapunov",
+      "- k3 * E4**2 - k4 * E5**2", "- 2 * k3 * E4**2 - k4 * E5**2", "07_stability_proof"),
+    M("uniform stability: a constant too large", "07_stability_proof:uniform_stability",
+      "c_low = 2 / math.pi**2", "c_low = 2.2 / math.pi**2", "07_stability_proof"),
+)
+
+# --- running one notebook (in a subprocess, against a copy) -----------------------------------
+
+RUNNER = r'''
+import json, pathlib, sys, traceback
+import matplotlib
+matplotlib.use("Agg")
+import ddmr
+root = pathlib.Path(sys.argv[2]).resolve()
+if not pathlib.Path(ddmr.__file__).resolve().is_relative_to(root):
+    print(json.dumps({"status": "setup", "detail": f"ddmr imported from {ddmr.__file__}"})); sys.exit(0)
+nb = json.loads(pathlib.Path(sys.argv[1]).read_text())
+namespace = {"__name__": "__main__"}
+for index, cell in enumerate(nb["cells"]):
+    if cell["cell_type"] != "code":
+        continue
+    source = "".join(cell["source"])
+    try:
+        exec(compile(source, f"cell {index}", "exec"), namespace)
+    except Exception as error:
+        frame = traceback.extract_tb(error.__traceback__)[-1]
+        in_cell = [f for f in traceback.extract_tb(error.__traceback__) if f.filename == f"cell {index}"]
+        line = source.splitlines()[in_cell[-1].lineno - 1].strip() if in_cell else frame.line
+        print(json.dumps({"status": "failed", "cell": index, "step": source.splitlines()[0],
+                          "error": type(error).__name__, "line": line}))
+        sys.exit(0)
+print(json.dumps({"status": "passed"}))
+'''
+
+
+def _apply(text, old, new, where):
+    count = text.count(old)
+    if count != 1:
+        raise SystemExit(f"mutation target {where}: {old!r} occurs {count} times (must be once)")
+    return text.replace(old, new)
+
+
+def _mutated_notebook(key, step, old, new):
+    nb = json.loads((ROOT / NB[key]).read_text())
+    cells = [c for c in nb["cells"] if c["cell_type"] == "code"
+             and "".join(c["source"]).startswith(f"# step: {step}")
+             and "".join(c["source"]).splitlines()[0].split("|")[0].strip() == f"# step: {step}"]
+    if len(cells) != 1:
+        raise SystemExit(f"mutation target {key}:{step}: no such step")
+    source = _apply("".join(cells[0]["source"]), old, new, f"{key}:{step}")
+    cells[0]["source"] = source
+    return nb
+
+
+def _prepare(folder: pathlib.Path, mutation: Mutation | None):
+    """A copy of ddmr and of the notebooks in `folder`, with the mutation applied."""
+    shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+    (folder / DERIVATIONS).mkdir()
+    for key, rel in NB.items():
+        shutil.copy(ROOT / rel, folder / rel)
+    if mutation is None:
+        return
+    if mutation.target.startswith("ddmr/"):
+        path = folder / mutation.target
+        path.write_text(_apply(path.read_text(), mutation.old, mutation.new, mutation.target))
+    else:
+        key, step = mutation.target.split(":")
+        nb = _mutated_notebook(key, step, mutation.old, mutation.new)
+        (folder / NB[key]).write_text(json.dumps(nb))
+
+
+def _run(folder: pathlib.Path, key: str, timeout=300) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+    try:
+        done = subprocess.run([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)],
+                              cwd=folder / DERIVATIONS, env=env, capture_output=True, text=True,
+                              timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout"}
+    lines = [line for line in done.stdout.splitlines() if line.startswith('{"status"')]
+    if not lines:
+        return {"status": "crashed", "detail": done.stderr[-500:]}
+    return json.loads(lines[-1])
+
+
+def _job(base: pathlib.Path, index: int, mutation: Mutation | None, key: str) -> dict:
+    folder = base / f"m{index:02d}-{key[:2]}"
+    folder.mkdir()
+    _prepare(folder, mutation)
+    start = time.perf_counter()
+    outcome = _run(folder, key)
+    outcome["seconds"] = time.perf_counter() - start
+    shutil.rmtree(folder, ignore_errors=True)
+    return outcome
+
+
+def _verdict(outcome: dict) -> tuple[bool, str]:
+    if outcome["status"] == "failed" and outcome["error"] == "AssertionError":
+        step = outcome["step"].removeprefix("# step: ").split(" |")[0]
+        return True, f"cell {outcome['cell']} ({step}): {outcome['line']}"
+    if outcome["status"] == "failed":
+        return False, f"NOT CAUGHT by an assert: {outcome['error']} in cell {outcome['cell']}: {outcome['line']}"
+    return False, f"NOT CAUGHT ({outcome['status']}) {outcome.get('detail', '')}".strip()
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    parser.add_argument("--only", nargs="*", help="names (substrings) of mutations to run")
+    parser.add_argument("--list", action="store_true", help="list the mutations and exit")
+    args = parser.parse_args(argv)
+    mutations = [m for m in MUTATIONS if not args.only or any(o in m.name for o in args.only)]
+    if args.list:
+        for m in mutations:
+            print(f"{m.name}: {m.target}: {m.old!r} -> {m.new!r}  [{', '.join(m.notebooks)}]")
+        return 0
+    started = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="ddmr-mutate-") as tmp:
+        base = pathlib.Path(tmp)
+        for m in mutations:  # fail fast on a target that no longer exists
+            _prepare(base / "check", m)
+            shutil.rmtree(base / "check")
+        keys = sorted({k for m in mutations for k in m.notebooks})
+        jobs = [(None, k) for k in keys] + [(m, k) for m in mutations for k in m.notebooks]
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            futures = [pool.submit(_job, base, i, m, k) for i, (m, k) in enumerate(jobs)]
+            try:
+                outcomes = [f.result() for f in futures]
+            except KeyboardInterrupt:
+                pool.shutdown(cancel_futures=True)
+                raise
+    baseline_ok = True
+    print("| notebook | unmutated run |\n| --- | --- |")
+    for (m, key), outcome in zip(jobs, outcomes):
+        if m is None:
+            ok = outcome["status"] == "passed"
+            baseline_ok &= ok
+            print(f"| {key} | {'passes' if ok else 'FAILS: ' + json.dumps(outcome)} ({outcome['seconds']:.0f} s) |")
+    print("\n| mutation | target | notebook | caught by |\n| --- | --- | --- | --- |")
+    missed = 0
+    for (m, key), outcome in zip(jobs, outcomes):
+        if m is None:
+            continue
+        caught, text = _verdict(outcome)
+        missed += not caught
+        print(f"| {m.name} | `{m.target}` | {key} | {text.replace('|', '/')} |")
+    total = len(jobs) - len(keys)
+    print(f"\n{total - missed} of {total} mutation runs caught by an assert in their own section's "
+          f"notebook; {time.perf_counter() - started:.0f} s on {args.jobs} workers.")
+    return 0 if baseline_ok and not missed else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
