@@ -10,9 +10,12 @@ happens in the temporary folder, so figures land there), and the mutation counts
 if the first cell that fails, fails on an `assert`.  A notebook that runs green, or fails with
 another exception, is reported as not caught; nbval's comparison of outputs plays no part.
 
+Then each `# erratum En` cell is audited on its own (ERRATUM_CELLS): a mutation makes the
+entry false, and the marked step, run with only the steps it names, must fail on an assert.
+
 First the unmutated notebooks run the same way, and must pass.  The tracked files are never
 written; the temporary folder is removed on exit, Ctrl-C included.  Exit status 1 when a
-mutation is not caught.  About 2-4 minutes on 2 cores.
+mutation is not caught.  About 6 minutes on 2 cores.
 """
 from __future__ import annotations
 
@@ -97,11 +100,12 @@ MUTATIONS = (
     M("kinematics of A: sign of d", "ddmr/control.py",
       '"A": (v * sp.cos(phi) - d * omega * sp.sin(phi)', '"A": (v * sp.cos(phi) + d * omega * sp.sin(phi)',
       "05_error_dynamics"),
-    M("reference: y_r' with cos", "ddmr/control.py",
-      "y_r.diff(t): v_r * sp.sin(phi_r)", "y_r.diff(t): v_r * sp.cos(phi_r)", "05_error_dynamics"),
-    M("error model: inverse of (14)", "ddmr/control.py",
-      "back = {x_r: x + sp.cos(phi) * x_e - sp.sin(phi) * y_e,",
-      "back = {x_r: x + sp.cos(phi) * x_e + sp.sin(phi) * y_e,", "05_error_dynamics"),
+    # (A mutation that leaves the absolute pose in q_e', such as y_r' = v_r cos(phi_r), is stopped
+    # by ddmr.control's own RuntimeError guard before any notebook runs, so it is not listed.)
+    M("reference: sign of phi_r'", "ddmr/control.py",
+      "phi_r.diff(t): omega_r}", "phi_r.diff(t): -omega_r}", "05_error_dynamics"),
+    M("error model: phi_r = phi - phi_e", "ddmr/control.py",
+      "phi_r: phi + phi_e}", "phi_r: phi - phi_e}", "05_error_dynamics"),
     M("virtual control: sign of y_e v_r", "ddmr/control.py",
       "k2 * sp.sin(phi_e) + omega_r + y_e * v_r)", "k2 * sp.sin(phi_e) + omega_r - y_e * v_r)",
       "06_backstepping_law"),
@@ -170,6 +174,78 @@ MUTATIONS = (
       "c_low = 2 / math.pi**2", "c_low = 2.2 / math.pi**2", "07_stability_proof"),
 )
 
+#: Each erratum cell of derivations/, audited on its own: the mutation makes the entry false (the
+#: printed form the corrected one, or the claimed difference absent), and the marked step, run
+#: with only the steps it names (tools/cells.py), must then fail on an assert.
+#: (entry, notebook, step to mutate, old, new, marked step that must catch it)
+ERRATUM_CELLS = (
+    ("E4", "01_kinematics_and_constraints", "printed_1", "xd - d * phid * sp.sin(phi) + L",
+     "xd + d * phid * sp.sin(phi) + L", "printed_1"),
+    ("E5", "01_kinematics_and_constraints", "wheel_points", "assert not is_zero((printed_1 + printed_2) / 2",
+     "assert not is_zero((corrected_1 + printed_2) / 2", "wheel_points"),
+    ("E7", "01_kinematics_and_constraints", "wheel_rows", "base_only = printed_4[:, :3] * printed_6",
+     "base_only = printed_4 * S_A", "wheel_rows"),
+    ("E46", "01_kinematics_and_constraints", "side_of_A", "C_behind = A + d * e", "C_behind = A - d * e",
+     "side_of_A"),
+    ("E11", "02_dynamics_about_A", "paper_symbols", "printed_I = 0.4136", "printed_I = 0.4", "paper_symbols"),
+    ("E13", "02_dynamics_about_A", "printed_9_rows_4_5", "theta_R.diff(t, 2)**2 - tau_R",
+     "theta_R.diff(t, 2) - tau_R", "printed_9_rows_4_5"),
+    ("E9", "02_dynamics_about_A", "no_friction_no_gravity",
+     "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3])",
+     "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3]) + G_tilted[:3, :]",
+     "no_friction_no_gravity"),
+    ("E14", "02_dynamics_about_A", "beta_and_T", '(("beta = T nu", T), ("beta = T^-1 nu", T_inv))',
+     '(("beta = T nu", T_inv), ("beta = T^-1 nu", T))', "beta_and_T"),
+    ("E15", "02_dynamics_about_A", "M_bar_not_symmetric", "printed_M_bar = as_derived(printed_M_hat) * T",
+     "printed_M_bar = T.T * as_derived(printed_M_hat) * T", "M_bar_not_symmetric"),
+    ("E17", "02_dynamics_about_A", "printed_11", "(as_derived(printed_M_hat) * T * u",
+     "(as_derived(printed_M_hat) * u", "printed_11"),
+    ("E45", "02_dynamics_about_A", "centre_of_mass",
+     'G = (m_a * positions["A"] + m_w * (positions["P_R"] + positions["P_L"])) / m_from_T',
+     'G = positions["A"]', "centre_of_mass"),
+    ("E1", "04_A_versus_C_and_crosscheck", "definitely_different",
+     'full_model_differs = [not is_zero(eqs["A"].M - eqs["C"].M)',
+     'full_model_differs = [not is_zero(eqs["A"].M - eqs["A"].M)', "definitely_different"),
+    ("E22", "05_error_dynamics", "printed_14", "[sp.sin(phi), sp.cos(phi), 0],\n",
+     "[-sp.sin(phi), sp.cos(phi), 0],\n", "printed_14"),
+    ("E24", "05_error_dynamics", "point_A_gap", "gap = (q_e_dot_A - printed_15).expand()",
+     "gap = (q_e_dot_C - printed_15).expand()", "point_A_gap"),
+    ("E34", "06_backstepping_law", "V1", "assert V1.subs({x_e: 0, y_e: 0, phi_e: 2 * sp.pi}) == 0",
+     "assert (x_e**2 / 2 + y_e**2 / 2 + phi_e**2 / 2).subs({x_e: 0, y_e: 0, phi_e: 2 * sp.pi}) == 0", "V1"),
+    ("E25", "06_backstepping_law", "printed_17_first", "phie * sp.sin(phie)  # (17)",
+     "phie.diff(t) * sp.sin(phie)  # (17)", "printed_17_first"),
+    ("E27", "06_backstepping_law", "semi_definite", "on_the_line = {x_e: 0, phi_e: 0}",
+     "on_the_line = {x_e: 0, phi_e: 0}\nV1_dot_under_vd = V1_dot_under_vd - y_e**2", "semi_definite"),
+    ("E29", "06_backstepping_law", "printed_21", "k1 * xe.diff(t) + v_r * sp.cos(phie)",
+     "k1 * xe.diff(t) + v_r.diff(t) * sp.cos(phie)", "slip_v_r"),
+    ("E30", "06_backstepping_law", "printed_21", "k2 * phie * sp.cos(phie) + omega_r.diff(t)",
+     "k2 * phie.diff(t) * sp.cos(phie) + omega_r.diff(t)", "slip_phi_e"),
+    ("E32", "06_backstepping_law", "printed_25_first", 'e4_t * e4_t.diff(t) + e5_t * e5_t.diff(t)  # "V_2',
+     'e4_t**2 / 2 + e5_t**2 / 2  # "V_2', "printed_25_first"),
+    ("E33", "06_backstepping_law", "printed_27_typed", "v_r * sp.cos(phi_e)) + v_r * sp.cos(phi_e)",
+     "v_r * sp.cos(phi_e)) + v_r_dot * sp.cos(phi_e)", "printed_27"),
+    ("E33", "06_backstepping_law", "printed_u1_consequences", "V2_dot.xreplace({u1: printed_law[0]",
+     "V2_dot.xreplace({u1: law_27[0]", "printed_u1_consequences"),
+    ("E38", "06_backstepping_law", "no_finite_difference", "for u in control.acceleration_law():",
+     "for u in [a + v.diff(t) for a in control.acceleration_law()]:", "no_finite_difference"),
+    ("E28", "06_backstepping_law", "hidden_weights", "assert term_units(V1) ==",
+     "assert term_units(x_e**2 / 2 + y_e**2 / 2) ==", "hidden_weights"),
+    ("E28", "06_backstepping_law", "weighted_law", "unit_weights = {c_y: 1, w_4: 1, w_5: 1}",
+     "unit_weights = {c_y: 2, w_4: 1, w_5: 1}", "weighted_law"),
+    ("E37", "06_backstepping_law", "gain_units", "k3: UNIT[u1] / unit_of(e4),",
+     "k3: UNIT[u1] / unit_of(x_e),", "gain_units"),
+    ("E34", "07_stability_proof", "semi_definite", "assert not W_dot.has(y_e)",
+     "W_dot = W_dot - y_e**2\nassert not W_dot.has(y_e)", "semi_definite"),
+    ("E34", "07_stability_proof", "equilibria_pi", "for angle in (sp.pi, -sp.pi):",
+     "for angle in (sp.pi / 2,):", "equilibria_pi"),
+    ("E24", "07_stability_proof", "point_A_V1", "control.error_dynamics(p)", 'control.error_dynamics("C")',
+     "point_A_V1"),
+    ("E24", "07_stability_proof", "point_A_exact", 'velocity_A = sp.Matrix(control.KINEMATICS["A"][:2])',
+     'velocity_A = sp.Matrix(control.KINEMATICS["C"][:2])', "point_A_exact"),
+    ("E24", "07_stability_proof", "point_A_shift", "q_e_A = q_e_C.xreplace(", "q_e_A = q_e_C or q_e_C.xreplace(",
+     "point_A_shift"),
+)
+
 # --- running one notebook (in a subprocess, against a copy) -----------------------------------
 
 RUNNER = r'''
@@ -196,6 +272,26 @@ for index, cell in enumerate(nb["cells"]):
                           "error": type(error).__name__, "line": line}))
         sys.exit(0)
 print(json.dumps({"status": "passed"}))
+'''
+
+
+STEP_RUNNER = r'''
+import json, sys
+import matplotlib
+matplotlib.use("Agg")
+sys.path.insert(0, sys.argv[3])
+import cells
+notebook = cells.parse(sys.argv[1])
+outcome = cells.StepRunner(notebook).run(notebook.step(sys.argv[2]))
+line = ""
+if outcome.error is not None and outcome.error.__traceback__ is not None:
+    import traceback
+    step = notebook.step(sys.argv[2])
+    frames = [f for f in traceback.extract_tb(outcome.error.__traceback__) if f.filename.endswith(":" + step.name)]
+    if frames:
+        line = step.source.splitlines()[frames[-1].lineno - 1].strip()
+print(json.dumps({"status": "passed" if outcome.ok else "failed", "error": type(outcome.error).__name__,
+                  "cell": sys.argv[2], "step": sys.argv[2], "line": line}))
 '''
 
 
@@ -235,10 +331,12 @@ def _prepare(folder: pathlib.Path, mutation: Mutation | None):
         (folder / NB[key]).write_text(json.dumps(nb))
 
 
-def _run(folder: pathlib.Path, key: str, timeout=300) -> dict:
+def _run(folder: pathlib.Path, key: str, timeout=300, step=None) -> dict:
     env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+    command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if step is None else
+               [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), step, str(ROOT / "tools")])
     try:
-        done = subprocess.run([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)],
+        done = subprocess.run(command,
                               cwd=folder / DERIVATIONS, env=env, capture_output=True, text=True,
                               timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -249,12 +347,12 @@ def _run(folder: pathlib.Path, key: str, timeout=300) -> dict:
     return json.loads(lines[-1])
 
 
-def _job(base: pathlib.Path, index: int, mutation: Mutation | None, key: str) -> dict:
+def _job(base: pathlib.Path, index: int, mutation: Mutation | None, key: str, step=None) -> dict:
     folder = base / f"m{index:02d}-{key[:2]}"
     folder.mkdir()
     _prepare(folder, mutation)
     start = time.perf_counter()
-    outcome = _run(folder, key)
+    outcome = _run(folder, key, step=step)
     outcome["seconds"] = time.perf_counter() - start
     shutil.rmtree(folder, ignore_errors=True)
     return outcome
@@ -283,13 +381,18 @@ def main(argv):
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="ddmr-mutate-") as tmp:
         base = pathlib.Path(tmp)
-        for m in mutations:  # fail fast on a target that no longer exists
+        audits = [] if args.only else [
+            (Mutation(entry, f"{key}:{step}", old, new, (key,)), key, catch)
+            for entry, key, step, old, new, catch in ERRATUM_CELLS]
+        for m in mutations + [a[0] for a in audits]:  # fail fast on a target that no longer exists
             _prepare(base / "check", m)
             shutil.rmtree(base / "check")
         keys = sorted({k for m in mutations for k in m.notebooks})
         jobs = [(None, k) for k in keys] + [(m, k) for m in mutations for k in m.notebooks]
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
             futures = [pool.submit(_job, base, i, m, k) for i, (m, k) in enumerate(jobs)]
+            futures += [pool.submit(_job, base, len(jobs) + i, m, k, catch)
+                        for i, (m, k, catch) in enumerate(audits)]
             try:
                 outcomes = [f.result() for f in futures]
             except KeyboardInterrupt:
@@ -312,8 +415,20 @@ def main(argv):
         print(f"| {m.name} | `{m.target}` | {key} | {text.replace('|', '/')} |")
     total = len(jobs) - len(keys)
     print(f"\n{total - missed} of {total} mutation runs caught by an assert in their own section's "
-          f"notebook; {time.perf_counter() - started:.0f} s on {args.jobs} workers.")
-    return 0 if baseline_ok and not missed else 1
+          f"notebook.")
+    audit_missed = 0
+    if audits:
+        print("\n| erratum | mutated step | mutation | marked step | caught by |\n| --- | --- | --- | --- | --- |")
+        for (m, key, catch), outcome in zip(audits, outcomes[len(jobs):]):
+            caught = outcome["status"] == "failed" and outcome["error"] == "AssertionError"
+            audit_missed += not caught
+            text = outcome["line"] if caught else f"NOT CAUGHT: {outcome['status']} {outcome.get('error', '')}"
+            change = f"`{m.old.strip()}` -> `{m.new.strip()}`".replace("|", "/").replace("\n", " ")
+            print(f"| {m.name} | {m.target} | {change} | {catch} | {text.replace('|', '/')} |")
+        print(f"\n{len(audits) - audit_missed} of {len(audits)} erratum cells fail on an assert when "
+              f"their entry is made false.")
+    print(f"{time.perf_counter() - started:.0f} s on {args.jobs} workers.")
+    return 0 if baseline_ok and not missed and not audit_missed else 1
 
 
 if __name__ == "__main__":
