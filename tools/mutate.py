@@ -331,19 +331,30 @@ def _prepare(folder: pathlib.Path, mutation: Mutation | None):
         (folder / NB[key]).write_text(json.dumps(nb))
 
 
+_RUNNING = set()   # the notebook runs under way, ended on Ctrl-C
+_STOPPING = False
+
+
 def _run(folder: pathlib.Path, key: str, timeout=300, step=None) -> dict:
     env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
     command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if step is None else
                [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), step, str(ROOT / "tools")])
+    if _STOPPING:
+        return {"status": "interrupted"}
+    process = subprocess.Popen(command, cwd=folder / DERIVATIONS, env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    _RUNNING.add(process)
     try:
-        done = subprocess.run(command,
-                              cwd=folder / DERIVATIONS, env=env, capture_output=True, text=True,
-                              timeout=timeout)
+        stdout, stderr = process.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
+        process.kill()
+        process.communicate()
         return {"status": "timeout"}
-    lines = [line for line in done.stdout.splitlines() if line.startswith('{"status"')]
+    finally:
+        _RUNNING.discard(process)
+    lines = [line for line in stdout.splitlines() if line.startswith('{"status"')]
     if not lines:
-        return {"status": "crashed", "detail": done.stderr[-500:]}
+        return {"status": "crashed", "detail": stderr[-500:]}
     return json.loads(lines[-1])
 
 
@@ -396,7 +407,11 @@ def main(argv):
             try:
                 outcomes = [f.result() for f in futures]
             except KeyboardInterrupt:
-                pool.shutdown(cancel_futures=True)
+                global _STOPPING
+                _STOPPING = True
+                pool.shutdown(wait=False, cancel_futures=True)
+                for process in list(_RUNNING):
+                    process.kill()
                 raise
     baseline_ok = True
     print("| notebook | unmutated run |\n| --- | --- |")
@@ -432,4 +447,7 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except KeyboardInterrupt:
+        sys.exit("interrupted; the temporary copies are removed")
