@@ -15,7 +15,7 @@ entry false, and the marked step, run with only the steps it names, must fail on
 
 First the unmutated notebooks run the same way, and must pass.  The tracked files are never
 written; the temporary folder is removed on exit, Ctrl-C included.  Exit status 1 when a
-mutation is not caught.  About 6 minutes on 2 cores.
+mutation is not caught.  About 3 minutes on 2 idle cores (6 on a loaded machine).
 """
 from __future__ import annotations
 
