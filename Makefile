@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test bench book test-book clean-venv
+.PHONY: reproduce test bench book test-book mutate exercises clean-venv
 
 # uv installs the same == pins as pip, in a few seconds instead of about 45; pip is the fallback
 # (for example where uv cannot reach the index).  uv's own version is pinned in environment.txt.
@@ -51,6 +51,16 @@ test-book: book
 	@test -x "$(CHROMIUM)" || { echo "make test-book needs Chromium: install Debian's package" \
 		"'chromium' (apt-get install -y chromium), or set CHROMIUM=/path/to/chromium" >&2; exit 1; }
 	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q book/tests
+
+# Mutation testing of the derivations (issue 16): each mutation of ddmr or of a printed equation,
+# in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
+mutate: $(STAMP)
+	$(PY) tools/mutate.py
+
+# Student versions of the derivation notebooks in exercises/ (not committed): nbgrader's stub in
+# place of each solution region, the checks kept.
+exercises: $(STAMP)
+	$(PY) tools/exercises.py --out exercises
 
 clean-venv:
 	rm -rf $(VENV)
