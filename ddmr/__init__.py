@@ -13,6 +13,8 @@ kinematics      positions, constraints Lambda (4), velocity maps S (6), about A 
 dynamics        kinetic energy, Lagrange's equations (8)-(9), reduced model (10), torque law (11)
 control         error pose (14)-(15), backstepping law (16)-(29), its finite-difference form
 point_a_control  a law under which the paper's point A tracks (beyond the paper)
+display         derivations shown in a notebook: equations as LaTeX, where two expressions differ
+calculus        identities modulo sin^2 + cos^2 = 1, time derivatives along the error dynamics
 tableaus        the Runge-Kutta tableaus of the batch (DOP853, RK4), with their sources
 numeric         the one numeric layer: the model and law as fast functions, cached on disk
 simulate        the closed loop integrated: solve_ivp, the sampled loop, evaluate()
@@ -22,6 +24,7 @@ reproduction    the comparison with Sec. V: key numbers, readings, verdicts, tab
 plotting        one figure style, deterministic SVG/PNG saving, atomic writes
 figures         Figs 3-9 and the comparison figures (imports matplotlib; import it explicitly)
 animation       the robot drawn to scale, moving: a byte-stable GIF (imports matplotlib)
+schematic       the robot drawn from ddmr's geometry: the paper's lost Fig. 1 (imports matplotlib)
 contact_model   the robot in MuJoCo (imports mujoco; import it explicitly)
 """
 from . import control, dynamics, kinematics, scenario, simulate
