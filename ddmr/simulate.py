@@ -218,7 +218,7 @@ def _make(t, states, signals, params, reference, settings, solution=None):
 def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=POSE0,
              velocity0=VELOCITY0, reference_pose0=REFERENCE_POSE0, plant_point="C",
              law="corrected", error_pose="corrected", rtol=RTOL, atol=ATOL, max_step=math.inf,
-             t_eval=None, state_limit=STATE_LIMIT, method=METHOD):
+             t_eval=None, state_limit=STATE_LIMIT, method=METHOD, max_rhs=MAX_RHS):
     """Integrate the closed loop from t = 0 to t_final; return a Simulation.
 
     params           RobotParameters (Table I by default): the robot and the gains k1..k4
@@ -236,6 +236,7 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
                      evaluate() interpolates linearly: a reading of Sec. V, see ddmr.reproduction)
     state_limit      a state beyond this magnitude stops the run with SimulationError
     method           one of METHODS (solve_ivp's name); DOP853 by default (see METHOD)
+    max_rhs          the most right-hand-side evaluations before SimulationError (MAX_RHS)
 
     Wheel angles start at 0.  Bad input raises ValueError naming the argument; a run that blows
     up or needs more than MAX_RHS evaluations raises SimulationError saying when and why.
@@ -252,7 +253,7 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, pose0=P
     t_eval = None if steps else _output_grid(t_final, t_eval)
 
     loop = _loop(params, plant_point, law, error_pose)
-    rhs = _right_hand_side(loop, reference)
+    rhs = _right_hand_side(loop, reference, int(positive("max_rhs", max_rhs)))
 
     def too_large(t, s):
         return state_limit - max(map(abs, s))

@@ -87,10 +87,11 @@ def test_evaluate_refuses_times_outside_the_run(main, times):
 
 def test_stiff_gains_stop_with_a_bound_on_the_work():
     stiff = dataclasses.replace(TABLE_I, k1=1e6, k2=1e6, k3=1e6, k4=1e6)
+    assert sim_module.MAX_RHS <= 10**6        # the default bound: a few seconds of work
     start = time.perf_counter()
-    with pytest.raises(SimulationError, match="right-hand side.*stiff"):
-        simulate(stiff, t_final=10.0)
-    assert time.perf_counter() - start < 60   # a bound on the work, not a hang (loaded CI: generous)
+    with pytest.raises(SimulationError, match="MAX_RHS = 20000 .*right-hand side.*stiff"):
+        simulate(stiff, t_final=10.0, max_rhs=20_000)
+    assert time.perf_counter() - start < 30   # a bound on the work, not a hang (loaded CI: generous)
 
 
 @pytest.mark.parametrize("run", [simulate, sim_module.simulate_sampled,
