@@ -67,9 +67,14 @@ def rhs(t, s):
                      (v - L * omega) / R, v_r * np.cos(phi_r), v_r * np.sin(phi_r), omega_r])
 
 
+#: The main scenario's start (Sec. V as reproduced: the robot at rest at [0, 0, 0], the reference
+#: at the origin with phi_r(0) = -1 rad, the antiderivative of omega_r with no constant).
+START = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0])
+
+
 def simulate(t_eval, t_final=10.0):
-    """The main scenario (all at rest at the origin) on the grid t_eval: states, shape (10, n)."""
-    sol = solve_ivp(rhs, (0.0, t_final), np.zeros(10), method=METHOD, rtol=RTOL, atol=ATOL,
+    """The main scenario (START) on the grid t_eval: states, shape (10, n)."""
+    sol = solve_ivp(rhs, (0.0, t_final), START, method=METHOD, rtol=RTOL, atol=ATOL,
                     t_eval=t_eval)
     if sol.status != 0:
         raise RuntimeError(f"reference run failed: {sol.message}")

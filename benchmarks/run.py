@@ -16,7 +16,8 @@ notebooks    every notebook of the project (the Makefile's list) executed with n
              a fresh kernel, in a temporary copy of the repository (so the repository is left
              untouched), against notebooks that only import what each of ours imports.
 symbolic     building the model (10)-(11) and the law (27) and lambdifying them, in a fresh
-             process (ddmr.simulate.closed_loop()).
+             process (ddmr.numeric, disk cache warm; and with the cache off).
+fresh setup  a clone of HEAD with empty caches: the venv (uv), a first make test, a second one.
 """
 from __future__ import annotations
 
@@ -42,6 +43,7 @@ import numpy as np
 import scipy
 
 import reference_rhs
+from ddmr import numeric
 from ddmr import simulate as ddmr_simulate
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -55,8 +57,11 @@ COPIED = ("ddmr", *NOTEBOOK_FOLDERS, "figures", "paper_errata.md")
 #: The targets of issue 8: key -> (comparison, bound).
 TARGETS = {
     "single_run_ratio": ("<=", 1.0),
-    "batch_speedup_vs_loop": (">=", 30.0),
-    "notebook_overhead_ratio": ("<=", 2.5),
+    "batch_speedup_vs_loop": (">=", 50.0),
+    "notebook_overhead_ratio": ("<=", 1.8),
+    "symbolic_build_seconds": ("<=", 0.1),
+    "fresh_setup_seconds": ("<=", 60.0),
+    "make_test_seconds": ("<=", 45.0),
 }
 #: The reference and ddmr solve the same equations at rtol 1e-10, atol 1e-12; on states of
 #: order 10 their trajectories agree to ~1e-11, so 1e-8 is a loose but meaningful bound.
@@ -182,10 +187,15 @@ def profile_summary(func, names=None, top=8):
 # --- single run --------------------------------------------------------------------------------
 
 def generated_names():
-    """{code filename: "ClosedLoop.field"} of the main scenario's lambdified functions."""
-    loop = ddmr_simulate.closed_loop()
-    return {getattr(loop, f).__code__.co_filename: f"ClosedLoop.{f}"
-            for f in loop.__dataclass_fields__ if hasattr(getattr(loop, f), "__code__")}
+    """{code filename: "numeric.<function>"} of the main scenario's generated functions."""
+    names = {}
+    for backend in ("math", "numpy"):
+        functions = numeric.loop_functions("corrected", "corrected", "C", backend)
+        for field in functions.__dataclass_fields__:
+            code = getattr(getattr(functions, field), "__code__", None)
+            if code is not None:
+                names[code.co_filename] = f"numeric.{field} ({backend})"
+    return names
 
 
 def bench_single_run(repeats=SINGLE_RUN_REPEATS):
@@ -287,35 +297,97 @@ BUILD_SCRIPT = r"""
 import json, time
 start = time.perf_counter()
 import numpy, scipy.integrate, sympy
-from ddmr import simulate
+from ddmr import TABLE_I, simulate
 imported = time.perf_counter()
-simulate.closed_loop()  # reduced model (10), torque law (11), law (14), (20), (27); lambdified
+simulate._loop(TABLE_I, "C", "corrected", "corrected")  # what simulate() needs, scalar and arrays
 built = time.perf_counter()
 print(json.dumps({"import": imported - start, "build": built - imported}))
 """
 
 
-def bench_symbolic(repeats=SYMBOLIC_REPEATS):
-    """Fresh processes: import, then build and lambdify the closed loop from nothing."""
+def _fresh_builds(repeats, cache):
+    """(builds, imports, processes) of BUILD_SCRIPT in fresh processes; cache: "warm" (a cache
+    folder filled by a first, untimed process) or "off" (DDMR_CACHE=off: the symbolic build)."""
+    folder = tempfile.mkdtemp(prefix="ddmr-bench-cache-")
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["DDMR_CACHE_DIR"] = folder
+    if cache == "off":
+        env["DDMR_CACHE"] = "off"
+    else:
+        subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env, check=True,
+                       capture_output=True)
     builds, imports, processes = [], [], []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env,
-                             capture_output=True, text=True, check=True)
-        processes.append(time.perf_counter() - start)
-        parts = json.loads(out.stdout.strip().splitlines()[-1])
-        builds.append(parts["build"])
-        imports.append(parts["import"])
+    try:
+        for _ in range(repeats):
+            start = time.perf_counter()
+            out = subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env,
+                                 capture_output=True, text=True, check=True)
+            processes.append(time.perf_counter() - start)
+            parts = json.loads(out.stdout.strip().splitlines()[-1])
+            builds.append(parts["build"])
+            imports.append(parts["import"])
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return builds, imports, processes
+
+
+def bench_symbolic(repeats=SYMBOLIC_REPEATS):
+    """Fresh processes: import, then get the generated functions of the main scenario, from a
+    warm cache (what every kernel and test worker does after the first) and from nothing."""
+    warm, imports, processes = _fresh_builds(repeats, "warm")
+    cold, _, _ = _fresh_builds(repeats, "off")
     return {
-        "symbolic_build_seconds": min(builds),
-        "symbolic_build_seconds_noise": spread(builds),
+        "symbolic_build_seconds": min(warm),
+        "symbolic_build_seconds_noise": spread(warm),
+        "symbolic_build_cold_seconds": min(cold),
         "symbolic_build": {
-            "what_is_timed": "ddmr.simulate.closed_loop() in a fresh process: the symbolic "
-                             "model and law built from nothing and lambdified (imports excluded, "
-                             "given beside)",
-            "import_seconds": spread(imports), "whole_process_seconds": spread(processes)},
+            "what_is_timed": "ddmr.numeric.loop_functions() for simulate() (scalar and arrays) in "
+                             "a fresh process, with ddmr.numeric's disk cache warm; beside it the "
+                             "same with the cache off (the symbolic model and law built from "
+                             "nothing and lambdified); imports excluded, given beside",
+            "cold_seconds": spread(cold), "import_seconds": spread(imports),
+            "whole_process_seconds": spread(processes)},
     }
+
+
+# --- a fresh clone -----------------------------------------------------------------------------
+
+def bench_fresh_setup():
+    """A clone of HEAD in a temporary folder, with empty uv, pip and ddmr caches (a new machine):
+    the seconds to build .venv, to a first green `make test`, and of a second `make test` (the
+    venv in place, the caches warm: what a developer waits for)."""
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="ddmr-bench-clone-"))
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env.update(UV_CACHE_DIR=str(folder / "uv-cache"), PIP_NO_CACHE_DIR="1",
+               DDMR_CACHE_DIR=str(folder / "ddmr-cache"))
+    clone = folder / "clone"
+    try:
+        start = time.perf_counter()
+        subprocess.run(("git", "clone", "-q", str(ROOT), str(clone)), check=True)
+        subprocess.run(("make", ".venv/.installed"), cwd=clone, env=env, check=True,
+                       capture_output=True)
+        setup = time.perf_counter() - start
+        first = timed_make_test(clone, env)
+        second = timed_make_test(clone, env)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return {
+        "fresh_setup_seconds": setup + first,
+        "make_test_seconds": second,
+        "fresh_setup": {
+            "clone_and_venv_seconds": setup, "first_make_test_seconds": first,
+            "what_is_timed": "git clone of HEAD, make .venv/.installed (uv, empty caches), then "
+                             "make test: fresh_setup_seconds is the clone to the first green make "
+                             "test; make_test_seconds a second make test with the venv in place"},
+    }
+
+
+def timed_make_test(clone, env):
+    start = time.perf_counter()
+    run = subprocess.run(("make", "test"), cwd=clone, env=env, capture_output=True, text=True)
+    if run.returncode != 0:
+        raise RuntimeError(f"make test failed in the fresh clone:\n{run.stdout[-2000:]}")
+    return time.perf_counter() - start
 
 
 # --- notebooks ---------------------------------------------------------------------------------
@@ -463,6 +535,9 @@ ROWS = (
     ("notebook_suite_seconds", "s", None),
     ("notebook_overhead_ratio", "x", "notebook_overhead_ratio_noise"),
     ("symbolic_build_seconds", "s", "symbolic_build_seconds_noise"),
+    ("symbolic_build_cold_seconds", "s", None),
+    ("fresh_setup_seconds", "s", None),
+    ("make_test_seconds", "s", None),
 )
 
 
@@ -507,6 +582,8 @@ def main(argv=None):
     parser.add_argument("--output", type=pathlib.Path, default=RESULTS)
     parser.add_argument("--skip-notebooks", action="store_true",
                         help="leave out the notebook suite (most of the run time)")
+    parser.add_argument("--skip-fresh-setup", action="store_true",
+                        help="leave out the fresh clone (two make test runs, about 4 minutes)")
     parser.add_argument("--notebook-repeats", type=int, default=1,
                         help="passes over the notebook suite (default 1: the time budget)")
     args = parser.parse_args(argv)
@@ -525,6 +602,9 @@ def main(argv=None):
         print("notebooks ...", flush=True)
         results.update(bench_notebooks(args.notebook_repeats,
                                        args.output.parent / NOTEBOOK_NOISE.name))
+    if not args.skip_fresh_setup:
+        print("fresh clone: venv and make test twice ...", flush=True)
+        results.update(bench_fresh_setup())
     results["bench_seconds"] = time.perf_counter() - start
     results = significant(results)
     args.output.write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")

@@ -27,7 +27,17 @@ animation       the robot drawn to scale, moving: a byte-stable GIF (imports mat
 schematic       the robot drawn from ddmr's geometry: the paper's lost Fig. 1 (imports matplotlib)
 contact_model   the robot in MuJoCo (imports mujoco; import it explicitly)
 """
-from . import control, dynamics, kinematics, scenario, simulate
+import importlib
+import pathlib
+
 from .parameters import TABLE_I, RobotParameters
 
 __all__ = ["TABLE_I", "RobotParameters", "control", "dynamics", "kinematics", "scenario", "simulate"]
+
+
+def __getattr__(name):
+    # Submodules load on first use (`ddmr.simulate`, or `from ddmr import simulate`), so that a
+    # derivation that needs only the symbolic model does not import SciPy's integrators.
+    if not name.startswith("_") and (pathlib.Path(__file__).parent / f"{name}.py").is_file():
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
