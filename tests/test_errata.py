@@ -1,18 +1,24 @@
-"""paper_errata.md is complete and every piece of evidence it names exists and checks something."""
+"""paper_errata.md is complete, its generated blocks are current, every piece of evidence it names
+exists and checks something, and tools/errata.py refuses a file that breaks the format."""
 import importlib.util
 import pathlib
 import re
+import subprocess
+import sys
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location("errata", ROOT / "tools" / "errata.py")
+TOOL = ROOT / "tools" / "errata.py"
+_spec = importlib.util.spec_from_file_location("errata", TOOL)
 errata = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(errata)
 
 ENTRIES = errata.parse()
 IDS = [e["id"] for e in ENTRIES]
 
+
+# --- the real file ------------------------------------------------------------------------------
 
 def test_file_has_entries_numbered_in_order():
     assert ENTRIES, "no entries parsed"
@@ -21,25 +27,40 @@ def test_file_has_entries_numbered_in_order():
         assert e["anchor"] == e["id"].lower()
 
 
-def test_summary_block_is_current():
-    text = errata.ERRATA.read_text()
-    block = errata.SUMMARY.search(text).group(2)
-    assert block == errata.summary(ENTRIES), "run: python tools/errata.py --write"
+def test_every_heading_in_the_entries_section_is_an_entry():
+    # A heading the parser skipped would be an entry missing from the index and the summary.
+    entries_section = errata.ERRATA.read_text().split("\n## Entries\n")[1]
+    assert len(re.findall(r"^### ", entries_section, re.MULTILINE)) == len(ENTRIES)
 
 
-@pytest.mark.parametrize("entry", ENTRIES, ids=IDS)
-def test_entry_fields(entry):
-    for field in errata.FIELDS:
-        assert entry.get(field), f"{entry['id']} lacks the field {field!r}"
-    assert entry["Kind"] in errata.KINDS, f"{entry['id']}: unknown kind {entry['Kind']!r}"
-    assert errata.impact_class(entry), f"{entry['id']}: Impact must begin with one of {errata.IMPACTS}"
+def test_summary_and_index_blocks_are_current():
+    assert errata.stale_blocks(errata.ERRATA.read_text()) == [], "run: python tools/errata.py --write"
+
+
+def test_the_command_passes_on_the_real_file():
+    result = subprocess.run([sys.executable, str(TOOL)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+
+
+def test_index_has_one_row_per_entry_with_its_key_flag():
+    rows = errata.index(ENTRIES).splitlines()[2:]
+    assert len(rows) == len(ENTRIES)
+    for entry, row in zip(ENTRIES, rows):
+        assert row.startswith(f"| [{entry['id']}](#{entry['anchor']}) |")
+        assert row.endswith("| key |") == (errata.impact_class(entry) in errata.KEY_IMPACTS)
+
+
+def test_the_format_section_documents_every_kind_and_impact_class():
+    fmt = errata.ERRATA.read_text().split("\n## Format\n")[1].split("\n## ")[0]
+    for name in list(errata.KINDS) + list(errata.IMPACTS):
+        assert f"`{name}`" in fmt, f"the Format section does not define {name!r}"
 
 
 @pytest.mark.parametrize("entry", ENTRIES, ids=IDS)
 def test_entry_evidence_exists(entry):
     items = errata.evidence_items(entry)
     if not items:
-        assert entry["Evidence"] == "typographical", f"{entry['id']}: evidence names no check"
+        assert entry["Evidence"].startswith("typographical"), f"{entry['id']}: evidence names no check"
         assert entry["Kind"] not in errata.NEEDS_CHECK, f"{entry['id']} ({entry['Kind']}) needs a check"
         return
     for item in items:
@@ -58,7 +79,7 @@ def test_entry_evidence_exists(entry):
 
 @pytest.mark.parametrize("entry", ENTRIES, ids=IDS)
 def test_paths_mentioned_exist(entry):
-    for field in ("Impact", "Corrected"):
+    for field in ("Impact", "Corrected", "Evidence"):
         for token in re.findall(r"`([\w/.-]+\.(?:ipynb|py|json))`", entry[field]):
             assert (ROOT / token).exists(), f"{entry['id']}: {field} names {token}, which does not exist"
 
@@ -70,3 +91,136 @@ def test_every_marker_in_a_notebook_has_an_entry_naming_it():
         for ident, _ in errata.notebook_markers(path):
             assert not ident.startswith("NEW-"), f"{rel}: marker {ident} has not been given an ID"
             assert (ident, rel) in named, f"{rel}: marker {ident} is not named by that entry's evidence"
+
+
+# --- the checker refuses a broken file, naming the entry ----------------------------------------
+
+def _entry(n, kind="typo", impact="none.", evidence="typographical", heading=None):
+    heading = heading or f"### E{n}. Sec. {n}: a thing printed wrong"
+    return (f'<a id="e{n}"></a>\n{heading}\n\n- **Where**: Sec. {n}.\n- **As printed**: x.\n'
+            f"- **Corrected**: y, on a line\n  that continues.\n- **Kind**: {kind}\n"
+            f"- **Evidence**: {evidence}\n- **Impact**: {impact}\n")
+
+
+def _file(*entries):
+    entries = entries or (_entry(1, "substantive error", "changes results: it does.",
+                                 "`derivations/00_parameters.ipynb`"), _entry(2))
+    return ("# Errata\n\n## Format\n\nText.\n\n## Summary\n\n<!-- summary:start -->\n<!-- summary:end -->\n\n"
+            "## Index\n\n<!-- index:start -->\n<!-- index:end -->\n\n## Entries\n\n" + "\n".join(entries))
+
+
+def _fails(text, *words):
+    with pytest.raises(errata.ErrataError) as caught:
+        errata.parse(text)
+    for word in words:
+        assert word in str(caught.value), str(caught.value)
+    return str(caught.value)
+
+
+def test_the_minimal_file_passes():
+    # Otherwise the failures below could come from the fixture, not from what each one breaks.
+    entries = errata.parse(_file())
+    assert [e["id"] for e in entries] == ["E1", "E2"]
+    assert entries[1]["Corrected"] == "y, on a line that continues."
+    assert entries[1]["where_short"] == "Sec. 2" and entries[1]["summary"] == "a thing printed wrong"
+    assert errata.is_key(entries[0]) and not errata.is_key(entries[1])
+    assert errata.stale_blocks(errata.rewrite(_file())) == []
+
+
+@pytest.mark.parametrize("heading", ["### E2 Sec. 2: no full stop after the ID",
+                                     "### E2. no colon between where and summary",
+                                     "#### E2. Sec. 2: too deep", "### e2. Sec. 2: lower-case ID"])
+def test_a_malformed_heading_fails(heading):
+    _fails(_file(_entry(1), _entry(2, heading=heading)), "malformed heading", heading)
+
+
+def test_a_heading_without_its_anchor_fails():
+    text = _file(_entry(1), _entry(2)).replace('<a id="e2"></a>\n', "")
+    _fails(text, "E1", "### E2.")
+
+
+def test_an_anchor_that_does_not_match_its_heading_fails():
+    _fails(_file(_entry(1), _entry(2)).replace('<a id="e2">', '<a id="e3">'), "E2", "anchor")
+
+
+def test_a_duplicate_id_fails():
+    _fails(_file(_entry(1), _entry(2), _entry(2)), "E2: the ID is used by 2 entries")
+
+
+def test_ids_out_of_order_fail():
+    _fails(_file(_entry(1), _entry(3)), "E3: out of order")
+
+
+def test_an_unknown_kind_fails():
+    _fails(_file(_entry(1), _entry(2, kind="tpyo")), "E2: unknown kind 'tpyo'")
+
+
+def test_a_missing_field_fails():
+    _fails(_file(_entry(1), _entry(2).replace("- **Where**: Sec. 2.\n", "")), "E2", "'Where'")
+
+
+def test_an_unknown_or_repeated_field_fails():
+    _fails(_file(_entry(1), _entry(2).replace("- **Where**", "- **Were**")), "E2: unknown field 'Were'")
+    _fails(_file(_entry(1), _entry(2).replace("- **Kind**: typo\n", "- **Kind**: typo\n- **Kind**: typo\n")),
+           "E2: the field 'Kind' appears twice")
+
+
+def test_a_line_outside_the_fields_fails():
+    _fails(_file(_entry(1), _entry(2) + "A stray paragraph.\n"), "E2: a line that belongs to no field")
+
+
+def test_a_continuation_line_that_would_render_as_a_list_item_fails():
+    text = _file(_entry(1), _entry(2).replace("  that continues.", "  + that continues."))
+    _fails(text, "E2: a continuation line that Markdown reads as a new list item")
+
+
+def test_an_impact_without_its_class_fails():
+    _fails(_file(_entry(1), _entry(2, impact="nothing much.")), "E2: the Impact must begin with")
+    assert errata.impact_class({"Impact": "changes results if followed: x"}) == "changes results if followed"
+    assert errata.impact_class({"Impact": "nonesuch"}) == ""
+
+
+def test_an_entry_of_a_kind_that_needs_a_check_without_one_fails():
+    _fails(_file(_entry(1), _entry(2, kind="unsupported claim")), "E2: a unsupported claim needs")
+
+
+def test_a_conversion_artefact_without_its_reason_fails():
+    _fails(_file(_entry(1), _entry(2, kind="likely conversion artefact")), "E2: a likely conversion artefact")
+    reason = "typographical; the same fragment is repeated on the next line"
+    errata.parse(_file(_entry(1), _entry(2, kind="likely conversion artefact", evidence=reason)))
+
+
+@pytest.mark.parametrize("marker", ["<!-- summary:start -->\n", "<!-- summary:end -->",
+                                    "<!-- index:start -->\n", "<!-- index:end -->"])
+def test_a_missing_block_marker_fails_the_command_and_writes_nothing(tmp_path, marker, capsys):
+    path = tmp_path / "errata.md"
+    text = _file().replace(marker, "")
+    path.write_text(text)
+    for argv in (["--file", str(path), "--write"], ["--file", str(path)]):
+        assert errata.main(argv) == 1
+        assert path.read_text() == text
+        assert marker.split(":")[0].removeprefix("<!-- ") in capsys.readouterr().err
+
+
+def test_a_repeated_block_marker_fails():
+    text = _file().replace("<!-- index:end -->", "<!-- index:end -->\n<!-- index:start -->\n<!-- index:end -->")
+    with pytest.raises(errata.ErrataError, match="index block"):
+        errata.rewrite(text)
+
+
+def test_a_stale_block_fails_the_check_and_write_makes_it_current(tmp_path):
+    path = tmp_path / "errata.md"
+    path.write_text(_file())
+    assert errata.main(["--file", str(path)]) == 1
+    assert errata.main(["--file", str(path), "--write"]) == 0
+    assert errata.main(["--file", str(path)]) == 0
+    assert "| [E1](#e1) | Sec. 1 | a thing printed wrong | substantive error | changes results | key |" \
+        in path.read_text()
+
+
+def test_the_command_fails_on_its_own_naming_the_entry(tmp_path):
+    path = tmp_path / "errata.md"
+    path.write_text(errata.rewrite(_file()).replace("- **Kind**: typo", "- **Kind**: tpyo"))
+    result = subprocess.run([sys.executable, str(TOOL), "--file", str(path)], capture_output=True, text=True)
+    assert result.returncode == 1
+    assert "E2: unknown kind 'tpyo'" in result.stderr

@@ -1,10 +1,18 @@
-"""Parse paper_errata.md, check its entries, and write its summary block.
+"""Parse paper_errata.md, check every entry, and write its summary and index blocks.
 
-Usage: python tools/errata.py          print the summary
-       python tools/errata.py --write  rewrite the summary block in paper_errata.md
+Usage: python tools/errata.py [--file PATH]          check the file; fail if a block is stale
+       python tools/errata.py [--file PATH] --write  check the file, then rewrite both blocks
+
+The check fails, with a message that names the entry, on: a heading that is not
+`### En. <where>: <summary>` under its anchor `<a id="en"></a>`; a duplicate or out-of-order
+ID; a missing, repeated or unknown field; a line that belongs to no field, or a continuation line
+that Markdown would read as a list item of its own; a kind not in KINDS;
+an Impact that does not begin with a class of IMPACTS; a conversion artefact that gives no
+reason; and a missing or repeated block marker.  Exit status 1 on any of them.
 """
 from __future__ import annotations
 
+import argparse
 import collections
 import json
 import pathlib
@@ -15,24 +23,149 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 ERRATA = ROOT / "paper_errata.md"
 
 FIELDS = ("Where", "As printed", "Corrected", "Kind", "Evidence", "Impact")
-KINDS = ("typo", "likely conversion artefact", "substantive error", "gap in a proof", "ambiguity")
-NEEDS_CHECK = ("substantive error", "gap in a proof")
-IMPACTS = ("changes results", "affects the argument", "none")
+
+#: The kinds, in the order the summary lists them (the most consequential first), with what each
+#: means; paper_errata.md's Format section says the same in prose.
+KINDS = {
+    "substantive error": "a printed equation or statement that is wrong and is not a slip of the pen",
+    "unsupported claim": "a claim the paper's argument or results do not establish as stated",
+    "not reproduced": "a number or figure the paper reports that no reading of the text reproduces",
+    "unstated assumption": "a choice the text leaves open or never states, on which results depend",
+    "missing step": "a definition, formula or step the text needs but leaves out; the result holds",
+    "notation": "a symbol, name or unit used for two things, or readable two ways",
+    "typo": "a slip in a sign, dot, index, label, reference or word; the intended form is clear",
+    "likely conversion artefact": "damage the PDF-to-text conversion explains; Evidence says why",
+}
+#: Kinds whose entries must name an executable check (a notebook cell or a unit test).
+NEEDS_CHECK = ("substantive error", "unsupported claim", "not reproduced", "missing step")
+#: Impact classes (an Impact begins with one); the first two make an entry key.
+IMPACTS = {
+    "changes results": "a result the paper states is wrong, or holds only under a choice it does not state",
+    "changes a claim": "a claim the paper makes is false or not established as stated",
+    "changes results if followed": "a printed form, taken at its word, gives another result; "
+                                   "the paper's own results used the right one",
+    "affects the argument": "the printed reasoning has a gap or a wrong step; results and claims stand",
+    "none": "cosmetic, or a filled-in step",
+}
+KEY_IMPACTS = ("changes results", "changes a claim")
+
 MARKER = re.compile(r"^#\s*erratum\s+(E\d+|NEW-[\w-]+)\s*$", re.MULTILINE)
-ENTRY = re.compile(r'<a id="(e\d+)"></a>\n### (E\d+)\. (.+?)\n(.*?)(?=\n<a id=|\Z)', re.DOTALL)
-FIELD = re.compile(r"^- \*\*(.+?)\*\*: (.*?)(?=^- \*\*|\Z)", re.MULTILINE | re.DOTALL)
-SUMMARY = re.compile(r"(<!-- summary:start -->\n)(.*?)(<!-- summary:end -->)", re.DOTALL)
+ANCHOR = re.compile(r'<a id="([^"]*)"></a>$')
+HEADING = re.compile(r"### (E[1-9]\d*)\. (\S[^:]*?): (\S.*)$")
+FIELD_START = re.compile(r"- \*\*(.+?)\*\*: (.*)$")
+LIST_ITEM = re.compile(r"\s+([-+*]|\d+[.)])(\s|$)")
+BLOCKS = ("summary", "index")
+
+
+class ErrataError(ValueError):
+    """paper_errata.md breaks its own format; the message names each entry at fault."""
+
+
+def block_pattern(name: str) -> re.Pattern:
+    return re.compile(rf"(<!-- {name}:start -->\n)(.*?)(<!-- {name}:end -->)", re.DOTALL)
+
+
+def _entry_blocks(text: str) -> list[tuple[int, list[str]]]:
+    """(line number, lines) of each entry: an anchor line and what follows up to the next one."""
+    if text.count("\n## Entries\n") != 1:
+        raise ErrataError("the file must have exactly one '## Entries' section")
+    head, body = text.split("\n## Entries\n")
+    first = head.count("\n") + 3
+    blocks, problems = [], []
+    for number, line in enumerate(body.split("\n"), start=first):
+        if line.startswith("<a id="):
+            blocks.append((number, [line]))
+        elif blocks:
+            blocks[-1][1].append(line)
+        elif line.strip():
+            problems.append(f"line {number}: text before the first entry's anchor: {line[:60]!r}")
+    if problems:
+        raise ErrataError("\n".join(problems))
+    return blocks
+
+
+def _parse_fields(ident: str, lines: list[str], problems: list[str]) -> dict:
+    fields, current = {}, None
+    for line in lines:
+        start = FIELD_START.match(line)
+        if start:
+            current = start.group(1)
+            if current not in FIELDS:
+                problems.append(f"{ident}: unknown field {current!r} (fields: {', '.join(FIELDS)})")
+            elif current in fields:
+                problems.append(f"{ident}: the field {current!r} appears twice")
+            fields[current] = start.group(2)
+        elif line.startswith(("### ", "## ")):
+            problems.append(f"{ident}: a heading with no anchor of its own inside this entry: {line!r}")
+        elif line.startswith("  ") and current is not None and line.strip():
+            if LIST_ITEM.match(line):
+                problems.append(f"{ident}: a continuation line that Markdown reads as a new list "
+                                f"item: {line.strip()[:60]!r}")
+            fields[current] += " " + line.strip()
+        elif line.strip():
+            problems.append(f"{ident}: a line that belongs to no field: {line[:60]!r}")
+    return {name: " ".join(value.split()) for name, value in fields.items()}
+
+
+def _parse_entry(number: int, lines: list[str], problems: list[str]) -> dict | None:
+    anchor = ANCHOR.match(lines[0])
+    heading = HEADING.match(lines[1]) if len(lines) > 1 else None
+    if heading is None:
+        shown = lines[1] if len(lines) > 1 else ""
+        problems.append(f"line {number + 1}: malformed heading {shown!r} (under {lines[0]!r}); "
+                        "it must read '### En. <where>: <summary>'")
+        return None
+    ident, where, summary = heading.groups()
+    if anchor is None or anchor.group(1) != ident.lower():
+        problems.append(f"{ident}: its anchor must be the line '<a id=\"{ident.lower()}\"></a>', "
+                        f"not {lines[0]!r}")
+    entry = {"id": ident, "anchor": ident.lower(), "title": f"{where}: {summary}",
+             "where_short": where, "summary": summary, "line": number}
+    entry.update(_parse_fields(ident, lines[2:], problems))
+    return entry
+
+
+def _check_entry(entry: dict, problems: list[str]) -> None:
+    ident = entry["id"]
+    for name in FIELDS:
+        if not entry.get(name):
+            problems.append(f"{ident}: the field {name!r} is missing or empty")
+    kind = entry.get("Kind")
+    if kind and kind not in KINDS:
+        problems.append(f"{ident}: unknown kind {kind!r} (kinds: {', '.join(KINDS)})")
+    if entry.get("Impact") and not impact_class(entry):
+        problems.append(f"{ident}: the Impact must begin with one of: {', '.join(IMPACTS)}")
+    evidence = entry.get("Evidence", "")
+    if evidence and not evidence_items(entry) and not evidence.startswith("typographical"):
+        problems.append(f"{ident}: Evidence names no check and does not say 'typographical'")
+    if kind in NEEDS_CHECK and evidence and not evidence_items(entry):
+        problems.append(f"{ident}: a {kind} needs an executable check in its Evidence")
+    if kind == "likely conversion artefact" and len(evidence.removeprefix("typographical")) < 20:
+        problems.append(f"{ident}: a likely conversion artefact must say in Evidence why the "
+                        "conversion, not the authors, is the likely cause")
 
 
 def parse(text: str | None = None) -> list[dict]:
-    """The entries, in file order: {"id", "anchor", "title", fields...}."""
+    """The entries, in file order, each {"id", "anchor", "title", "where_short", "summary",
+    fields...}; raises ErrataError, naming every entry at fault, if the file breaks its format."""
     text = ERRATA.read_text() if text is None else text
-    entries = []
-    for anchor, ident, title, body in ENTRY.findall(text):
-        entry = {"id": ident, "anchor": anchor, "title": title.strip()}
-        for name, value in FIELD.findall(body):
-            entry[name] = " ".join(value.split())
-        entries.append(entry)
+    problems, entries = [], []
+    for number, lines in _entry_blocks(text):
+        entry = _parse_entry(number, lines, problems)
+        if entry is not None:
+            _check_entry(entry, problems)
+            entries.append(entry)
+    seen = collections.Counter(e["id"] for e in entries)
+    problems += [f"{ident}: the ID is used by {count} entries" for ident, count in seen.items() if count > 1]
+    expected = [f"E{i}" for i in range(1, len(entries) + 1)]
+    for entry, want in zip(entries, expected):
+        if entry["id"] != want and seen[entry["id"]] == 1:
+            problems.append(f"{entry['id']}: out of order, the entry at this place must be {want}")
+            break
+    if not entries and not problems:
+        problems.append("no entries found under '## Entries'")
+    if problems:
+        raise ErrataError("\n".join(problems))
     return entries
 
 
@@ -59,31 +192,98 @@ def all_notebooks() -> list[pathlib.Path]:
 
 
 def impact_class(entry: dict) -> str:
+    """The class an Impact begins with (the longest that matches, ending at a word's end), or ''."""
     impact = entry.get("Impact", "")
-    return next((c for c in IMPACTS if impact.startswith(c)), "")
+    matches = [c for c in IMPACTS if re.match(rf"{re.escape(c)}(?![\w-])", impact)]
+    return max(matches, key=len, default="")
+
+
+def is_key(entry: dict) -> bool:
+    """A key entry changes a result or a claim of the paper."""
+    return impact_class(entry) in KEY_IMPACTS
+
+
+def _link(entry: dict) -> str:
+    return f"[{entry['id']}](#{entry['anchor']})"
 
 
 def summary(entries: list[dict]) -> str:
-    by_kind = collections.Counter(e.get("Kind") for e in entries)
-    lines = [f"{len(entries)} entries. By kind:", ""]
-    lines += ["| kind | entries |", "| --- | ---: |"]
-    lines += [f"| {k} | {by_kind.get(k, 0)} |" for k in KINDS]
-    for cls in IMPACTS[:2]:
-        ids = [f"[{e['id']}](#{e['anchor']})" for e in entries if impact_class(e) == cls]
-        lines += ["", f"Impact `{cls}`: " + (", ".join(ids) if ids else "none") + "."]
-    rest = sum(1 for e in entries if impact_class(e) == "none")
-    lines += ["", f"Impact `none` (cosmetic or a filled-in step): {rest} entries."]
+    by_kind = collections.Counter(e["Kind"] for e in entries)
+    key_by_kind = collections.Counter(e["Kind"] for e in entries if is_key(e))
+    by_impact = collections.Counter(impact_class(e) for e in entries)
+    keys = [e for e in entries if is_key(e)]
+    lines = [f"{len(entries)} entries, {len(keys)} of them key (they change a result or a claim "
+             "of the paper: Impact `changes results` or `changes a claim`).", ""]
+    lines += ["| kind | entries | key |", "| --- | ---: | ---: |"]
+    lines += [f"| {k} | {by_kind.get(k, 0)} | {key_by_kind.get(k, 0)} |" for k in KINDS]
+    lines += ["", "By impact: " + "; ".join(f"`{c}` {by_impact.get(c, 0)}" for c in IMPACTS) + "."]
+    lines += ["", "Key entries: " + (", ".join(map(_link, keys)) if keys else "none") + "."]
     return "\n".join(lines) + "\n"
 
 
-def main(argv):
-    text = ERRATA.read_text()
-    block = summary(parse(text))
-    if "--write" in argv:
-        ERRATA.write_text(SUMMARY.sub(lambda m: m.group(1) + block + m.group(3), text))
-    else:
-        print(block)
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def index(entries: list[dict]) -> str:
+    lines = ["| entry | where | summary | kind | impact | key |", "| --- | --- | --- | --- | --- | --- |"]
+    for e in entries:
+        lines.append(f"| {_link(e)} | {_cell(e['where_short'])} | {_cell(e['summary'])} | {e['Kind']} "
+                     f"| {impact_class(e)} | {'key' if is_key(e) else ''} |")
+    return "\n".join(lines) + "\n"
+
+
+def generated_blocks(entries: list[dict]) -> dict[str, str]:
+    return {"summary": summary(entries), "index": index(entries)}
+
+
+def _block(text: str, name: str) -> re.Match:
+    found = list(block_pattern(name).finditer(text))
+    if len(found) != 1 or text.count(f"<!-- {name}:start -->") != 1 or text.count(f"<!-- {name}:end -->") != 1:
+        raise ErrataError(f"the {name} block needs exactly one '<!-- {name}:start -->' line followed "
+                          f"by one '<!-- {name}:end -->' line (found {len(found)} such blocks)")
+    return found[0]
+
+
+def stale_blocks(text: str) -> list[str]:
+    """The names of the generated blocks whose text differs from what the entries give."""
+    blocks = generated_blocks(parse(text))
+    return [name for name in BLOCKS if _block(text, name).group(2) != blocks[name]]
+
+
+def rewrite(text: str) -> str:
+    """The file's text with both generated blocks made current."""
+    blocks = generated_blocks(parse(text))
+    for name in BLOCKS:
+        _block(text, name)
+        text = block_pattern(name).sub(lambda m: m.group(1) + blocks[name] + m.group(3), text)
+    return text
+
+
+def main(argv) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--file", type=pathlib.Path, default=ERRATA)
+    parser.add_argument("--write", action="store_true", help="rewrite the summary and index blocks")
+    args = parser.parse_args(argv)
+    text = args.file.read_text()
+    try:
+        if args.write:
+            new = rewrite(text)
+            if new != text:
+                args.file.write_text(new)
+            print(f"{args.file.name}: {len(parse(new))} entries; summary and index written")
+            return 0
+        stale = stale_blocks(text)
+    except ErrataError as error:
+        print(f"{args.file.name}: {error}".replace("\n", f"\n{args.file.name}: "), file=sys.stderr)
+        return 1
+    if stale:
+        print(f"{args.file.name}: the {' and '.join(stale)} block(s) are stale: run "
+              "python tools/errata.py --write", file=sys.stderr)
+        return 1
+    print(f"{args.file.name}: {len(parse(text))} entries; summary and index current")
+    return 0
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    sys.exit(main(sys.argv[1:]))
