@@ -136,7 +136,7 @@ def test_a_malformed_heading_fails(heading):
 
 def test_a_heading_without_its_anchor_fails():
     text = _file(_entry(1), _entry(2)).replace('<a id="e2"></a>\n', "")
-    _fails(text, "E1", "### E2.")
+    _fails(text, "E1: a heading with no anchor of its own inside this entry", "### E2.")
 
 
 def test_an_anchor_that_does_not_match_its_heading_fails():
