@@ -56,6 +56,15 @@ def test_the_format_section_documents_every_kind_and_impact_class():
         assert f"`{name}`" in fmt, f"the Format section does not define {name!r}"
 
 
+def test_the_readme_counts_the_entries_and_names_the_key_ones():
+    glance = (ROOT / "README.md").read_text().split("\n## At a glance\n")[1].split("\n## ")[0]
+    bullet = glance.split("- **The errata.**")[1]
+    keys = [e["id"] for e in ENTRIES if errata.is_key(e)]
+    assert re.search(r"(\d+) entries", bullet).group(1) == str(len(ENTRIES))
+    assert f"{len(keys)} are key" in " ".join(bullet.split())
+    assert re.findall(r"\[(E\d+)\]\(paper_errata\.md#e\d+\)", bullet) == keys
+
+
 @pytest.mark.parametrize("entry", ENTRIES, ids=IDS)
 def test_entry_evidence_exists(entry):
     items = errata.evidence_items(entry)
