@@ -317,6 +317,9 @@ def _mutated_notebook(key, step, old, new):
 def _prepare(folder: pathlib.Path, mutation: Mutation | None):
     """A copy of ddmr and of the notebooks in `folder`, with the mutation applied."""
     shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+    # a checkout's marks, so that the notebooks' figures land in the copy (ddmr.plotting.figures_dir)
+    (folder / "figures").mkdir()
+    shutil.copy(ROOT / "paper_errata.md", folder)
     (folder / DERIVATIONS).mkdir()
     for key, rel in NB.items():
         shutil.copy(ROOT / rel, folder / rel)
@@ -336,7 +339,9 @@ _STOPPING = False
 
 
 def _run(folder: pathlib.Path, key: str, timeout=300, step=None) -> dict:
-    env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+    # the mutated ddmr's generated functions are cached in the copy, not beside the real ones
+    env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1",
+               DDMR_CACHE_DIR=str(folder / ".ddmr-cache"))
     command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if step is None else
                [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), step, str(ROOT / "tools")])
     if _STOPPING:
