@@ -33,7 +33,7 @@ reproduce: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest --nbval -q -n auto --dist loadfile
 
-# Performance side by side (issue 8): writes benchmarks/results.json and prints a table (< 3 min).
+# Performance side by side (issues 8, 17): writes benchmarks/results.json and prints a table (about 8 min).
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
