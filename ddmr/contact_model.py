@@ -30,15 +30,13 @@ import dataclasses
 import json
 import math
 import numbers
-import os
-import pathlib
-import tempfile
 
 import mujoco
 import numpy as np
 
 from .parameters import RobotParameters
 from . import numeric
+from .plotting import write_text
 from .simulate import STATE_NAMES, Simulation, SimulationError
 
 #: Gravitational acceleration (m/s^2), the floor's normal load and MuJoCo's gravity.
@@ -463,14 +461,4 @@ def write_numbers(numbers, path):
         if not isinstance(entry, dict) or set(entry) != {"value", "unit", "definition"}:
             raise ValueError(f"numbers[{key!r}] must be a dict with exactly value, unit and "
                              f"definition, got {entry!r}")
-    path = pathlib.Path(path)
-    text = json.dumps(numbers, sort_keys=True, indent=2) + "\n"
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        os.unlink(temporary)
-        raise
-    return path
+    return write_text(path, json.dumps(numbers, sort_keys=True, indent=2) + "\n")
