@@ -18,14 +18,15 @@ import os
 import numpy as np
 
 from . import numeric, tableaus
-from .batch_inputs import FIELDS, RECORDABLE, SIGNAL_NAMES, checked_inputs, parameter_arrays
+from .batch_inputs import (BATCH_SIGNAL_NAMES, FIELDS, RECORDABLE, checked_inputs,
+                           parameter_arrays)
 from .checks import check_reference, perturbed
 from .control import wrap_angle
 from .parameters import TABLE_I
 from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
 from .simulation import MAX_OUTPUT_POINTS, STATE_LIMIT, STATE_NAMES
 
-__all__ = ["FIELDS", "SIGNAL_NAMES", "RECORDABLE", "METHOD", "STEP", "OUTPUT_STEP", "METHODS",
+__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "METHOD", "STEP", "OUTPUT_STEP", "METHODS",
            "parameter_arrays", "BatchResult", "simulate_batch", "WORK_BYTES_PER_RUN",
            "memory_limit"]
 

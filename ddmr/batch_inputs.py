@@ -17,19 +17,20 @@ from .kinematics import POINTS
 from .parameters import TABLE_I, RobotParameters
 from .symbols import GAINS, PARAMETERS
 
-__all__ = ["FIELDS", "SIGNAL_NAMES", "RECORDABLE", "parameter_arrays", "BatchInputs",
+__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "parameter_arrays", "BatchInputs",
            "checked_inputs"]
 
 #: The fields of RobotParameters, in the order the generated functions take them.
 FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
 
 
-#: Signals recorded besides the states: the controller's outputs (ddmr.control.CONTROL_LAW_OUTPUTS),
-#: the commanded torques (11) and the applied torques (after saturation, before the disturbance).
-SIGNAL_NAMES = ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd", "tau_R", "tau_L")
+#: Signals a batch records besides the states (a single run's are ddmr.simulation.SIGNAL_NAMES):
+#: the controller's outputs (ddmr.control.CONTROL_LAW_OUTPUTS), the commanded torques (11) and the
+#: applied torques (after saturation, before the disturbance).
+BATCH_SIGNAL_NAMES = ctl.CONTROL_LAW_OUTPUTS + ("tau_R_cmd", "tau_L_cmd", "tau_R", "tau_L")
 
 
-RECORDABLE = STATE_NAMES + SIGNAL_NAMES
+RECORDABLE = STATE_NAMES + BATCH_SIGNAL_NAMES
 
 
 def _column(name, value):

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from . import numeric
-from .checks import check_reference, choice, finite_vector, positive
+from .checks import check_reference, choice, finite_vector, positive, real
 from .control import VARIANTS, wrap_angle
 from .kinematics import POINTS
 from .parameters import RobotParameters
@@ -170,6 +170,25 @@ class Simulation:
     def state(self):
         """The states as an array of shape (len(t), 10), columns in STATE_NAMES order."""
         return np.column_stack([getattr(self, n) for n in STATE_NAMES])
+
+    def samples_until(self, t_end, name="t_end"):
+        """How many of the run's times are at most t_end (s), to a relative 1e-12 (so that a time
+        of the grid, as a sum of steps, counts as reached).  ValueError, naming the argument as
+        `name`, if t_end is not a real number or keeps fewer than two times."""
+        t_end = real(name, t_end)
+        n = int(np.searchsorted(self.t, t_end * (1 + 1e-12), side="right"))
+        if n < 2:
+            raise ValueError(f"{name} must cover at least two times of the run, got {t_end!r}")
+        return n
+
+    def until(self, t_end):
+        """The run up to t_end (s), as if it had stopped there: every array cut after
+        samples_until(t_end) times, settings["t_final"] the last time kept."""
+        n = self.samples_until(t_end)
+        cut = {f.name: getattr(self, f.name)[:n] for f in dataclasses.fields(self)
+               if isinstance(getattr(self, f.name), np.ndarray)}
+        return dataclasses.replace(self, settings=dict(self.settings, t_final=float(self.t[n - 1])),
+                                   **cut)
 
     @property
     def v_d(self):

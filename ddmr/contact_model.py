@@ -289,12 +289,10 @@ class ContactRun:
         return float(np.count_nonzero(self.slipping(threshold)) * (self.sim.t[1] - self.sim.t[0]))
 
     def until(self, t_end):
-        """The run up to t_end (s), as if it had stopped there (every array cut at t_end)."""
-        n = _samples(self.sim, t_end)
-        sim = self.sim
-        cut = {f.name: getattr(sim, f.name)[:n] for f in dataclasses.fields(sim)
-               if isinstance(getattr(sim, f.name), np.ndarray)}
-        sim = dataclasses.replace(sim, settings=dict(sim.settings, t_final=float(sim.t[n - 1])), **cut)
+        """The run up to t_end (s), as if it had stopped there (every array cut at t_end, as
+        Simulation.until cuts its record)."""
+        sim = self.sim.until(t_end)
+        n = len(sim.t)
         return dataclasses.replace(self, sim=sim, **{f.name: getattr(self, f.name)[:n]
                                                      for f in dataclasses.fields(self)
                                                      if isinstance(getattr(self, f.name), np.ndarray)})
@@ -316,11 +314,7 @@ def _check_sampled(like):
 def _samples(like, t_final):
     if t_final is None:
         return len(like.t)
-    t_final = checks.real("t_final", t_final)
-    n = int(np.searchsorted(like.t, t_final * (1 + 1e-12), side="right"))
-    if n < 2:
-        raise ValueError(f"t_final must cover at least two samples of like, got {t_final!r}")
-    return n
+    return like.samples_until(t_final, name="t_final")
 
 
 def open_loop(like, settings=ContactSettings(), t_final=None):

@@ -21,8 +21,8 @@ from .symbols import d, k1, k2, k3, k4, omega, phi, u1, u2, v, x, y
 __all__ = ["t", "x_r", "y_r", "phi_r", "v_r", "omega_r", "x_e", "y_e", "phi_e", "v_r_dot",
            "omega_r_dot", "e4", "e5", "ERROR_STATE", "KINEMATICS", "VARIANTS", "CONTROL_LAW_ARGS",
            "CONTROL_LAW_OUTPUTS", "rotation", "error_pose", "error_dynamics", "time_derivative",
-           "virtual_control", "velocity_errors", "lyapunov_V1", "lyapunov_V2", "acceleration_law",
-           "closed_loop", "linearised_loop", "XE_DOT", "YE_DOT", "PHIE_DOT",
+           "virtual_control", "velocity_errors", "lyapunov_V1", "lyapunov_V2_errors", "lyapunov_V2",
+           "acceleration_law", "closed_loop", "linearised_loop", "XE_DOT", "YE_DOT", "PHIE_DOT",
            "finite_difference_law", "wrap_angle"]
 
 #: Time: the symbol the dynamicsymbols below depend on, the very object ddmr.symbols.t is.
@@ -203,10 +203,16 @@ def lyapunov_V1():
     return x_e**2 / 2 + y_e**2 / 2 + 1 - sp.cos(phi_e)
 
 
+def lyapunov_V2_errors():
+    """V2 = V1 + e4^2/2 + e5^2/2, the paper's (24), in the error state ERROR_STATE (e4, e5 the plain
+    symbols): the closed loop's coordinates, in which numeric.error_state_function evaluates it."""
+    return lyapunov_V1() + e4**2 / 2 + e5**2 / 2
+
+
 def lyapunov_V2():
     """V2 = V1 + e4^2/2 + e5^2/2, the paper's (24), in the state (q_e, v, omega) and the reference."""
     e4_expr, e5_expr = velocity_errors()
-    return lyapunov_V1() + e4_expr**2 / 2 + e5_expr**2 / 2
+    return lyapunov_V2_errors().xreplace({e4: e4_expr, e5: e5_expr})
 
 
 @functools.lru_cache(maxsize=None)

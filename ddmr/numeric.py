@@ -32,7 +32,7 @@ from .loop_expressions import (ARGS, LAW, LAWS, RATE_OUTPUTS, RATES, STAGE, STAG
 from .parameters import RobotParameters
 from .source_cache import (CACHE_SWITCH, cache_dir, compile_sources, read_entry, source_key,
                            trusted_folder, write_entry)
-from .symbols import GAINS, PARAMETERS, omega, phi, substitutions, tau_L, tau_R, v
+from .symbols import GAINS, PARAMETERS, omega, phi, substitutions, t as time, tau_L, tau_R, v
 
 __all__ = ["LAWS", "BACKENDS", "ARGS", "RATE_OUTPUTS", "TORQUE_OUTPUTS", "STAGE_OUTPUTS", "STAGE",
            "RATES", "LAW", "TORQUES", "Arguments", "law_expressions", "torque_expressions",
@@ -40,7 +40,8 @@ __all__ = ["LAWS", "BACKENDS", "ARGS", "RATE_OUTPUTS", "TORQUE_OUTPUTS", "STAGE_
            "finite_difference_expressions", "LoopFunctions", "MAX_WHEEL_CONDITION", "CACHE_SWITCH",
            "cache_dir", "source_key", "loop_functions", "controller_expressions",
            "parameter_values", "control_law", "controller", "NumericModel", "numeric_model",
-           "plant_rates", "LINEARISED_ARGS", "linearised_loop_function", "error_state_function"]
+           "plant_rates", "LINEARISED_ARGS", "linearised_loop_function", "error_state_function",
+           "function_of"]
 
 #: The backends: "math" (scalars, for a step-by-step integrator) or "numpy" (arrays).
 BACKENDS = ("math", "numpy")
@@ -383,9 +384,6 @@ def numeric_model(params, backend="math", point="A"):
     return _numeric_model(params, backend, point)
 
 
-_MODEL_ARGS = sp.symbols("phi v omega tau_R tau_L")
-
-
 @functools.lru_cache(maxsize=None)
 def _numeric_model(params, backend, point):
     functions = loop_functions("corrected", "corrected", point, backend)
@@ -395,25 +393,74 @@ def _numeric_model(params, backend, point):
         params=params, backend=backend, point=point,
         nu_dot=lambda v_, omega_, tau_R_, tau_L_: functions.nu_dot(v_, omega_, tau_R_, tau_L_, *nu),
         torques=lambda v_, omega_, u1_, u2_: functions.torques(u1_, u2_, v_, omega_, *tau),
-        kinetic_energy=_substituted(_MODEL_ARGS[1:3], dyn.reduced_model(point).energy, params,
-                                    backend))
+        kinetic_energy=function_of((v, omega), dyn.reduced_model(point).energy, params,
+                                   backend, cse=True))
 
 
 @functools.lru_cache(maxsize=None)
 def _multipliers(params, backend, point):
-    return _substituted(_MODEL_ARGS, dyn.multipliers(point), params, backend)
+    return function_of((phi, v, omega, tau_R, tau_L), dyn.multipliers(point), params, backend,
+                       cse=True)
 
 
-def _substituted(args, expr, params, backend):
-    """lambdify a scalar or a matrix (returned as a tuple) with the parameters substituted."""
-    plain = dict(zip((phi, v, omega, tau_R, tau_L), _MODEL_ARGS))
+def function_of(args, expr, params=None, backend="numpy", cse=False):
+    """A symbolic expression of ddmr's as a fast function of `args`, a robot's values substituted.
+
+    The route from any other expression to numbers (a Lyapunov function along runs, a
+    constraint residual, a point's position), as loop_functions is the closed loop's.
+
+    Parameters
+    ----------
+    args : sequence of sympy symbols or functions of time (``ddmr.kinematics.phi``, say)
+        The function's arguments, in order.
+    expr : sympy expression or matrix
+        The quantity; a matrix gives a tuple of its entries, row by row.
+    params : RobotParameters, optional
+        Its parameters and gains are substituted before the function is generated.
+    backend : {"numpy", "math"}, optional
+        Functions of arrays or of scalars.
+    cse : bool, optional
+        Common subexpressions computed once (for large expressions).
+
+    Returns
+    -------
+    callable
+        f(*args) -> a value (a scalar expression) or a tuple of values (a matrix).
+
+    Raises
+    ------
+    ValueError
+        Naming any symbol or function of time in `expr` neither in `args` nor a parameter.
+
+    Examples
+    --------
+    >>> from ddmr import TABLE_I
+    >>> from ddmr.kinematics import phi, point_positions, x, y
+    >>> right_wheel = function_of((x, y, phi), point_positions("C")["P_R"], TABLE_I)
+    >>> [round(float(value), 3) for value in right_wheel(1.0, 2.0, 0.0)]   # L = 0.1 m
+    [1.0, 1.9]
+    >>> function_of((x, y, phi), point_positions("C")["P_R"])
+    Traceback (most recent call last):
+    ValueError: expr must depend on args and params only, got L (pass params=...?)
+    """
+    choice("backend", backend, BACKENDS)
+    if params is not None and not isinstance(params, RobotParameters):
+        raise ValueError(f"params must be a RobotParameters or None, got {params!r}")
+    args = [sp.sympify(a) for a in args]
+    plain = {a: sp.Dummy(str(a.func) if isinstance(a, sp.core.function.AppliedUndef) else str(a))
+             for a in args}
+    values = {} if params is None else substitutions(params)
     entries = list(expr) if isinstance(expr, sp.MatrixBase) else [expr]
-    entries = [sp.sympify(e).xreplace(plain).xreplace(substitutions(params)) for e in entries]
-    free = set().union(*(e.free_symbols for e in entries)) - set(args)
-    if free:  # a symbol left unsubstituted would otherwise surface as a NameError later
-        raise ValueError(f"expressions still contain {sorted(map(str, free))}")
+    entries = [sp.sympify(sp.sympify(e).xreplace(plain).xreplace(values)) for e in entries]
+    functions = set().union(*(e.atoms(sp.core.function.AppliedUndef) for e in entries))
+    symbols = set().union(*(e.free_symbols for e in entries)) - set(plain.values())
+    leftover = functions | (symbols - {time} if functions else symbols)   # phi(t) names its t
+    if leftover:
+        names = ", ".join(sorted(map(str, leftover)))
+        hint = "" if params is not None else " (pass params=...?)"
+        raise ValueError(f"expr must depend on args and params only, got {names}{hint}")
     target = tuple(entries) if isinstance(expr, sp.MatrixBase) else entries[0]
-    return sp.lambdify(args, target, modules=backend, cse=True)
+    return sp.lambdify(list(plain.values()), target, modules=backend, cse=cse)
 
 
 def plant_rates(params, point="C"):
@@ -449,4 +496,4 @@ def error_state_function(expr):
                        | expr.atoms(sp.core.function.AppliedUndef)))
     if extra:
         raise ValueError(f"expr must depend on x_e, y_e, phi_e, e4, e5 only, got one in {extra}")
-    return sp.lambdify(ctl.ERROR_STATE, expr, modules="numpy")
+    return function_of(ctl.ERROR_STATE, expr)

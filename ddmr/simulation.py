@@ -62,6 +62,8 @@ OUTPUT_STEP = 1e-3
 STATE_LIMIT = 1e6
 #: Largest plant step (s) inside one sample of simulate_sampled (RK4 substeps).
 PLANT_STEP = 1e-3
+#: Where a sample of simulate_sampled's record holds the torques the plant holds until the next.
+_TAU_R, _TAU_L = SIGNAL_NAMES.index("tau_R"), SIGNAL_NAMES.index("tau_L")
 
 
 # --- the generated functions of one run -------------------------------------------------------
@@ -324,7 +326,7 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
         states.append(s.copy())
         signals.append(sample)
         if k < n:
-            s = hold(t, s, sample[2], sample[3])
+            s = hold(t, s, sample[_TAU_R], sample[_TAU_L])
     settings = dict(kind="sampled", plant_point=plant_point, law=law, error_pose=error_pose,
                     pose0=pose0, velocity0=velocity0, reference_pose0=reference_pose0,
                     t_final=float(t_final), step=step, derivative=derivative, substeps=substeps)
@@ -343,7 +345,6 @@ def _sampled_controller(loop, params, derivative, step):
         nonlocal previous
         x, y, ph, vv, om, _, _, xr, yr, phr = s
         out = loop.scalar.stage(x, y, ph, vv, om, xr, yr, phr, *ref, *loop.arguments.stage)
-        sample = list(stage_signals(out, ref[0], ref[1]))
         if derivative == "backward":
             x_e, y_e, phi_e = (out[i] for i in pose)
             # q_e' by a backward difference, the heading's modulo 2 pi (a wrap is not a turn)
@@ -351,9 +352,11 @@ def _sampled_controller(loop, params, derivative, step):
                 ((x_e - previous[0]) / step, (y_e - previous[1]) / step,
                  float(wrap_angle(phi_e - previous[2])) / step)
             u1, u2 = loop.scalar.fd_law(x_e, y_e, phi_e, *rate, vv, om, *ref, *gains)
-            sample[0:4] = [u1, u2, *loop.scalar.torques(u1, u2, vv, om, *tau_args)]
+            out = list(out)   # (26)'s law and its torques in place of (27)'s
+            out[numeric.STAGE["u1"]], out[numeric.STAGE["u2"]] = u1, u2
+            out[numeric.TORQUES] = loop.scalar.torques(u1, u2, vv, om, *tau_args)
             previous = (x_e, y_e, phi_e)
-        return tuple(float(value) for value in sample)
+        return tuple(float(value) for value in stage_signals(out, ref[0], ref[1]))
     return signals
 
 

@@ -241,3 +241,7 @@ def test_a_run_until_a_time_is_the_run_stopped_there(short_run):
     for name in ("ground_speed", "normal_load", "tilt"):
         assert np.array_equal(getattr(cut, name), getattr(stopped, name))
     assert cut.slip_duration() == stopped.slip_duration() and len(whole.sim.t) == 501
+    use = whole.friction_use()   # 1 on the friction cone's edge, where a wheel slips (this run
+    # slips): at most a hair over it, the soft contact's regularisation (1.0003 here)
+    assert use.shape == (501, 2) and 0.99 < np.nanmax(use) <= 1.001
+    assert np.array_equal(cut.friction_use(), use[:301], equal_nan=True)

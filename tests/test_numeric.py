@@ -1,17 +1,21 @@
 """ddmr.numeric and its disk cache (ddmr.source_cache): a warm entry is used without a
 symbolic build; a corrupt, stale or damaged one is rebuilt and never used; concurrent writers
 leave a whole file; only an entry the current user alone can write is executed; where the cache
-is and how it is turned off."""
+is and how it is turned off.  numeric.function_of, the route from any other expression to numbers.
+"""
 import errno
 import json
+import math
 import os
 import pathlib
 import pwd
 import stat
 
+import numpy as np
 import pytest
 
-from ddmr import TABLE_I, numeric, source_cache
+from ddmr import TABLE_I, control, kinematics, numeric, source_cache
+from ddmr.symbols import GAINS
 
 CONFIG = ("corrected", "corrected", "C", "numpy")
 
@@ -254,3 +258,31 @@ def test_a_full_disk_leaves_no_temporary(cache, monkeypatch, built):
     monkeypatch.setattr(source_cache.json, "dump", full)
     assert _stage_value(numeric.loop_functions(*CONFIG)) == built[1]   # built in memory, used
     assert list(cache.iterdir()) == []
+
+
+# --- numeric.function_of ---------------------------------------------------------------------
+
+def test_function_of_takes_functions_of_time_and_substitutes_the_robot():
+    x, y, phi = kinematics.x, kinematics.y, kinematics.phi
+    function = numeric.function_of((x, y, phi), kinematics.point_positions("C")["P_L"], TABLE_I,
+                                   backend="math")
+    assert function(1.0, 2.0, math.pi / 2) == pytest.approx((1.0 - TABLE_I.L, 2.0), abs=1e-15)
+    phis = np.array([0.0, math.pi / 2])   # numpy: arrays in, a tuple of arrays out
+    left = numeric.function_of((x, y, phi), kinematics.point_positions("C")["P_L"], TABLE_I)
+    assert np.allclose(np.array(left(0.0, 0.0, phis), dtype=float),
+                       [[0.0, -TABLE_I.L], [TABLE_I.L, 0.0]], atol=1e-15)
+
+
+def test_function_of_names_what_is_neither_an_argument_nor_a_parameter():
+    V1 = control.lyapunov_V1()
+    with pytest.raises(ValueError, match=r"got phi_e, y_e \(pass params"):
+        numeric.function_of([control.x_e], V1)
+    with pytest.raises(ValueError, match=r"got omega\(t\)$"):   # a function of time, too
+        numeric.function_of([kinematics.phi], kinematics.phi + kinematics.omega, TABLE_I)
+    with pytest.raises(ValueError, match="params must be a RobotParameters"):
+        numeric.function_of([control.x_e], V1, params={"L": 0.1})
+    with pytest.raises(ValueError, match="backend"):
+        numeric.function_of(control.ERROR_STATE[:3], V1, backend="jax")
+    assert numeric.function_of(control.ERROR_STATE[:3], V1)(0.0, 2.0, math.pi) == 4.0
+    assert numeric.function_of([], 3 * GAINS[0], TABLE_I)() == 3 * TABLE_I.k1
+    assert numeric.function_of([], GAINS[0], TABLE_I)() == TABLE_I.k1   # a parameter alone

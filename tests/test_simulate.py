@@ -139,6 +139,21 @@ def test_lyapunov_V2_never_increases(main):
     assert np.max(np.abs(numeric - rate)[5:-5]) < 1e-3 * np.max(np.abs(rate))
 
 
+def test_a_run_until_a_time_is_cut_there(short):
+    sampled = simulate_sampled(t_final=1.0, step=1e-3)   # t = k * step: 0.25 is reached
+    assert sampled.samples_until(0.25) == 251 and short.samples_until(0.25) == 251
+    cut = short.until(0.25)
+    assert cut.t[-1] == 0.25 and cut.settings["t_final"] == 0.25 and short.settings["t_final"] == 1.0
+    assert all(len(getattr(cut, name)) == 251 for name in sim_module.STATE_NAMES
+               + sim_module.SIGNAL_NAMES)
+    assert np.array_equal(cut.tau_R, short.tau_R[:251]) and cut.params is short.params
+    assert short.until(5.0).t.size == short.t.size   # beyond the end: the whole run
+    with pytest.raises(ValueError, match="t_end must cover at least two times"):
+        short.until(1e-4)
+    with pytest.raises(ValueError, match="t_final must be"):   # named as the caller's argument
+        short.samples_until(math.nan, name="t_final")
+
+
 def test_acceleration_equals_u(main):
     """(12): the torque law (11) makes nu' = u."""
     v_dot = np.gradient(main.v, main.t, edge_order=2)

@@ -50,6 +50,9 @@ def test_error_state_function_refuses_anything_but_the_errors():
     assert V1(0.0, 2.0, math.pi, 9.0, 9.0) == pytest.approx(4.0)
     with pytest.raises(ValueError, match="x_e, y_e, phi_e, e4, e5 only"):
         numeric.error_state_function(control.lyapunov_V2())   # holds v, omega and the reference
+    V2 = numeric.error_state_function(control.lyapunov_V2_errors())   # (24): V1 + e4^2/2 + e5^2/2
+    assert V2(0.0, 0.0, 0.0, 3.0, 4.0) == pytest.approx(12.5)
+    assert V2(0.0, 2.0, math.pi, 0.0, 0.0) == pytest.approx(4.0)
 
 
 def test_the_period_of_the_paper_reference_is_two_pi():
