@@ -55,11 +55,11 @@ test: $(STAMP)
 test-unit: $(STAMP)
 	$(PY) -m pytest -q -n auto -p no:nbval -m "not slow" tests ddmr
 
-# Performance side by side (issues 8, 17): writes benchmarks/results.json and prints a table (about 8 min).
+# Performance side by side: writes benchmarks/results.json and prints a table (about 8 min).
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
 
-# The repository as a static site in _build/html/ (issue 13): the committed notebooks, not
+# The repository as a static site in _build/html/: the committed notebooks, not
 # executed; every warning an error.  Built from scratch each time, so no warning is hidden by a
 # cached page.
 BOOK_OUT := _build/html
@@ -74,7 +74,7 @@ test-book: book
 		"'chromium' (apt-get install -y chromium), or set CHROMIUM=/path/to/chromium" >&2; exit 1; }
 	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q book/tests
 
-# Mutation testing of the derivations (issue 16): each mutation of ddmr or of a printed equation,
+# Mutation testing of the derivations: each mutation of ddmr or of a printed equation,
 # in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
 mutate: $(STAMP)
 	$(PY) tools/mutate.py
@@ -89,7 +89,7 @@ format: $(STAMP)
 exercises: $(STAMP)
 	$(PY) tools/exercises.py --out exercises
 
-# An nbgrader course in _build/course/ (issue 23): nbgrader_config.py and source/NN_name/, one
+# An nbgrader course in _build/course/: nbgrader_config.py and source/NN_name/, one
 # assignment per derivation notebook.  In that folder `nbgrader generate_assignment NN_name` and
 # `nbgrader autograde NN_name` need no extra flags.  Only source/ is rewritten: a course's
 # gradebook, releases and submissions there are kept.

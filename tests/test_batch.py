@@ -200,7 +200,7 @@ def test_result_refuses_unrecorded_names():
     with pytest.raises(KeyError, match="recorded"):
         run["tau_R"]
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 @pytest.mark.slow
 def test_the_batch_settles_with_a_two_pi_offset():
@@ -217,7 +217,7 @@ def test_a_disturbance_that_changes_shape_names_the_time():
         batch.simulate_batch(t_final=2.0, disturbance=disturbance)
 
 
-# --- hostile input, second round (issue 24) ------------------------------------------------------
+# --- hostile input -------------------------------------------------------------------------------
 
 def test_a_reference_nan_is_named_with_its_time_not_taken_for_divergence():
     def nan_from_half(t):

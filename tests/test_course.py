@@ -1,5 +1,5 @@
 """`make course` (tools/course.py, tools/coursework.py): a course nbgrader can grade, whose checks
-do not hand out the answers, and whose checks catch plausible wrong answers.  (issue 23)
+do not hand out the answers, and whose checks catch plausible wrong answers.
 
 - building a course notebook runs every graded step's solution against its student checks, so
   the source scores full marks (tools/course.py stops otherwise); here, per notebook: no student

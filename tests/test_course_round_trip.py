@@ -2,7 +2,7 @@
 written, `nbgrader generate_assignment`, then `nbgrader autograde` of a correct submission (full
 marks), the released notebook unchanged (0), a wrong first step (it costs the steps built on it),
 and a wrong last step with an answer copied from ddmr (0 for those two steps only), the scores
-read from nbgrader's gradebook.  No extra flags, no activated environment.  (issue 23)"""
+read from nbgrader's gradebook.  No extra flags, no activated environment."""
 import pathlib
 import shutil
 import subprocess

@@ -1,4 +1,4 @@
-"""The licence (issue 23): LICENSE covers the code (MIT) and the text and figures (CC BY 4.0), with
+"""The licence: LICENSE covers the code (MIT) and the text and figures (CC BY 4.0), with
 a line on the paper's quotations; README, CITATION.cff and the built wheel's metadata say so."""
 import email
 import pathlib

@@ -111,7 +111,7 @@ def test_concurrent_writers_leave_a_whole_entry(cache):
     assert errors == [] and set(seen) == {len(sources)}
     assert [p.name for p in cache.iterdir()] == [entry.name]   # no temporary left
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_vector_field_names_the_law_argument():
     from ddmr import numeric
@@ -119,7 +119,7 @@ def test_vector_field_names_the_law_argument():
         numeric.loop_functions(law="foo")
 
 
-# --- what the cache trusts (issue 24): only what the current user alone can write -------------
+# --- what the cache trusts: only what the current user alone can write ------------------------
 
 @pytest.fixture(scope="module")
 def built():

@@ -69,7 +69,7 @@ def test_every_field_has_a_unit():
     for f in dataclasses.fields(RobotParameters):
         assert RobotParameters.unit(f.name)
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 @pytest.mark.parametrize("value", [np.float32(10.0), np.int64(10), fractions.Fraction(10)])
 def test_parameters_accept_real_numbers(value):

@@ -48,7 +48,7 @@ def test_bad_names(tmp_path, bad):
         save_figure(fig, bad, tmp_path)
     plt.close(fig)
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_an_interrupted_figure_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
     import matplotlib

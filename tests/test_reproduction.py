@@ -92,7 +92,7 @@ def test_run_readings_rejects_unknown_names():
     with pytest.raises(ValueError, match="reading"):
         rp.run_readings(["nope"])
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_key_numbers_of_a_loose_run_say_so():
     loose = simulate(t_final=1.0, rtol=1e-4, atol=1e-7)

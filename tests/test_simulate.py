@@ -328,7 +328,7 @@ def test_main_scenario_gives_the_torques_sec_v_quotes(main):
     old = simulate(t_final=0.2, reference_pose0=(0.0, 0.0, 0.0))
     assert abs(old.tau_L[0] - tau_L0) > 1.0
 
-# --- bad input, interruptions, odd installs (issue 14; moved from test_reliability.py) -----------
+# --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_a_heading_offset_of_two_pi_changes_no_metric(main):
     turned = simulate(pose0=(0.0, 0.0, 2 * math.pi))
@@ -396,7 +396,7 @@ def test_a_tiny_horizon_still_ends_at_t_final():
     assert len(run.t) >= 2 and run.t[-1] == 1e-5
 
 
-# --- hostile input, second round (issue 24) ------------------------------------------------------
+# --- hostile input -------------------------------------------------------------------------------
 
 def _nan_at_half(t):
     """A reference that is NaN at one output time only, t = 0.5 s, which the integrator skips."""

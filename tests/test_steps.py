@@ -5,7 +5,7 @@ checks cell, runs with only the import cell and the steps its first line names, 
 namespace; and every step with a solution region, as `make exercises` writes it (nbgrader's
 stub in place of the region), fails there, while with the region simply deleted it fails too.
 Layout: tools/cells.py (the parser refuses a notebook off the layout, naming the cell; tested
-below); the exercise tool itself is tested in tests/test_exercises.py.  (issues 16, 23)"""
+below); the exercise tool itself is tested in tests/test_exercises.py."""
 import importlib.util
 import pathlib
 import sys

@@ -45,7 +45,7 @@ def test_build_folder_is_ignored():
     assert "build/" in (ROOT / ".gitignore").read_text().split()
 
 
-# --- hostile input, second round (issue 24) ------------------------------------------------------
+# --- hostile input -------------------------------------------------------------------------------
 
 def _run_in_process(path):
     """tools/run_notebooks.py's main() on path, in this process (its imports take seconds): the
@@ -151,8 +151,10 @@ def test_make_says_which_python_it_found_and_which_it_needs(tmp_path, version, o
     fake.write_text(f"#!{sys.executable}\nimport sys\ncode = sys.argv[2]\n"
                     f"sys.version_info = {(*version, 'final', 0)!r}\nexec(code)\n")
     fake.chmod(0o755)
-    result = subprocess.run(["make", "-s", "python-version", f"PYTHON={fake}"], cwd=ROOT,
-                            capture_output=True, text=True, timeout=60)
+    # --no-print-directory: under a make that ran `make -C` (make bench's fresh clone), MAKEFLAGS
+    # carries -w, and make would print "Entering directory" lines around the message
+    result = subprocess.run(["make", "-s", "--no-print-directory", "python-version", f"PYTHON={fake}"],
+                            cwd=ROOT, capture_output=True, text=True, timeout=60)
     line = ".".join(map(str, version))
     assert (result.returncode == 0) is ok
     assert result.stdout.splitlines() == [f"{sys.executable} is Python {line}; ddmr needs Python >= 3.11.5"
