@@ -19,16 +19,13 @@ def _citation():
     return yaml.safe_load((ROOT / "CITATION.cff").read_text())
 
 
-# jsonschema is imported where it is used: loading its format checkers takes about 3 s, which
-# `make test-unit` (these two tests are slow) does not pay.
-@pytest.mark.slow
+# jsonschema is imported where it is used (0.15 s since conftest.py keeps its rfc3987_syntax out).
 def test_citation_validates_against_cff_1_2_0_schema():
     import jsonschema
 
     jsonschema.validate(_citation(), _schema(), cls=jsonschema.Draft7Validator)
 
 
-@pytest.mark.slow
 def test_schema_rejects_a_broken_citation():
     import jsonschema
 
