@@ -411,8 +411,8 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
 
     Parameters
     ----------
-    args : sequence of sympy symbols or functions of time (``ddmr.kinematics.phi``, say)
-        The function's arguments, in order.
+    args : sequence of sympy symbols or functions of time
+        The function's arguments, in order (``ddmr.kinematics.phi`` as well as a plain symbol).
     expr : sympy expression or matrix
         The quantity; a matrix gives a tuple of its entries, row by row.
     params : RobotParameters, optional
@@ -425,7 +425,7 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
     Returns
     -------
     callable
-        f(*args) -> a value (a scalar expression) or a tuple of values (a matrix).
+        ``f(*args)``, which gives a value (for a scalar expression) or a tuple of values (a matrix).
 
     Raises
     ------
