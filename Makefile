@@ -50,8 +50,8 @@ test: $(STAMP)
 	$(PY) -m pytest --nbval -q -n auto --dist loadfile
 
 # The fast tests: tests/ without those marked slow (notebooks, every step of the derivations,
-# MuJoCo, nbgrader, a wheel build, and any test over about 0.3 s) and ddmr's doctests; about
-# 20 s on 2 quiet cores.  nbval is not loaded: no notebook runs here.
+# MuJoCo, nbgrader, a wheel build, and any test over about 0.3 s) and ddmr's doctests; 13-17 s
+# on 2 quiet cores.  nbval is not loaded: no notebook runs here.
 test-unit: $(STAMP)
 	$(PY) -m pytest -q -n auto -p no:nbval -m "not slow" tests ddmr
 
