@@ -24,7 +24,7 @@ __all__ = ["LAWS", "ARGS", "RATE_OUTPUTS", "TORQUE_OUTPUTS", "STAGE_OUTPUTS", "S
            "LAW", "TORQUES", "Arguments", "stage_arguments", "to_plain", "law_expressions",
            "torque_expressions", "kinematic_expressions", "dynamics_expressions",
            "reference_expressions", "finite_difference_expressions", "definitions",
-           "definition_names", "controller_expressions"]
+           "definition_names"]
 
 #: The laws: ddmr.control's variants of (27), or the point-A law (ddmr.point_a_control).
 LAWS = (*ctl.VARIANTS, "point_A")
@@ -190,13 +190,3 @@ def definition_names(law, backend):
     if backend == "math" and law != "point_A":
         names += ["field", "fd_law"]
     return names
-
-
-def controller_expressions(law="corrected", error_pose="corrected"):
-    """[u1, u2, x_e, y_e, phi_e, e4, e5, tau_R, tau_L]: the law, then the torques (11) it commands,
-    in ARGS, the parameters and the gains (what `stage` computes after the kinematic rates)."""
-    outputs = law_expressions(law, error_pose)
-    u = dict(zip(_U, outputs[:2]))
-    return outputs + tuple(e.xreplace(u) for e in torque_expressions())
-
-

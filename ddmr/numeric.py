@@ -24,7 +24,7 @@ from . import dynamics as dyn
 from . import kinematics as kin
 from .checks import choice
 from .loop_expressions import (ARGS, LAW, LAWS, RATE_OUTPUTS, RATES, STAGE, STAGE_OUTPUTS,
-                               TORQUE_OUTPUTS, TORQUES, Arguments, controller_expressions,
+                               TORQUE_OUTPUTS, TORQUES, Arguments,
                                definition_names, definitions, dynamics_expressions,
                                finite_difference_expressions, kinematic_expressions,
                                law_expressions, reference_expressions, stage_arguments, to_plain,
@@ -38,7 +38,7 @@ __all__ = ["LAWS", "BACKENDS", "ARGS", "RATE_OUTPUTS", "TORQUE_OUTPUTS", "STAGE_
            "RATES", "LAW", "TORQUES", "Arguments", "law_expressions", "torque_expressions",
            "kinematic_expressions", "dynamics_expressions", "reference_expressions",
            "finite_difference_expressions", "LoopFunctions", "MAX_WHEEL_CONDITION", "CACHE_SWITCH",
-           "cache_dir", "source_key", "loop_functions", "controller_expressions",
+           "cache_dir", "source_key", "loop_functions",
            "parameter_values", "control_law", "controller", "NumericModel", "numeric_model",
            "plant_rates", "LINEARISED_ARGS", "linearised_loop_function", "error_state_function",
            "function_of"]
@@ -439,9 +439,9 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
     >>> right_wheel = function_of((x, y, phi), point_positions("C")["P_R"], TABLE_I)
     >>> [round(float(value), 3) for value in right_wheel(1.0, 2.0, 0.0)]   # L = 0.1 m
     [1.0, 1.9]
-    >>> function_of((x, y, phi), point_positions("C")["P_R"])
+    >>> function_of((x, y, phi), point_positions("C")["P_R"])  # doctest: +ELLIPSIS
     Traceback (most recent call last):
-    ValueError: expr must depend on args and params only, got L (pass params=...?)
+    ValueError: expr must depend on x(t), y(t), phi(t) and the parameters only, got L (pass...
     """
     choice("backend", backend, BACKENDS)
     if params is not None and not isinstance(params, RobotParameters):
@@ -456,9 +456,9 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
     symbols = set().union(*(e.free_symbols for e in entries)) - set(plain.values())
     leftover = functions | (symbols - {time} if functions else symbols)   # phi(t) names its t
     if leftover:
-        names = ", ".join(sorted(map(str, leftover)))
-        hint = "" if params is not None else " (pass params=...?)"
-        raise ValueError(f"expr must depend on args and params only, got {names}{hint}")
+        hint = " (pass params=...?)" if params is None and leftover & set(PARAMETERS + GAINS) else ""
+        raise ValueError(f"expr must depend on {', '.join(map(str, args))} and the parameters only, "
+                         f"got {', '.join(sorted(map(str, leftover)))}{hint}")
     target = tuple(entries) if isinstance(expr, sp.MatrixBase) else entries[0]
     return sp.lambdify(list(plain.values()), target, modules=backend, cse=cse)
 
@@ -490,10 +490,6 @@ def linearised_loop_function():
 
 def error_state_function(expr):
     """expr, a function of the error state ddmr.control.ERROR_STATE = (x_e, y_e, phi_e, e4, e5)
-    alone, as a numpy function f(x_e, y_e, phi_e, e4, e5): V2 along a simulated run, say."""
-    expr = sp.sympify(expr)
-    extra = sorted(map(str, (expr.free_symbols - set(ctl.ERROR_STATE))
-                       | expr.atoms(sp.core.function.AppliedUndef)))
-    if extra:
-        raise ValueError(f"expr must depend on x_e, y_e, phi_e, e4, e5 only, got one in {extra}")
+    alone, as a numpy function f(x_e, y_e, phi_e, e4, e5): V2 along a simulated run, say
+    (function_of, which names anything else expr holds)."""
     return function_of(ctl.ERROR_STATE, expr)

@@ -275,8 +275,10 @@ def test_function_of_takes_functions_of_time_and_substitutes_the_robot():
 
 def test_function_of_names_what_is_neither_an_argument_nor_a_parameter():
     V1 = control.lyapunov_V1()
-    with pytest.raises(ValueError, match=r"got phi_e, y_e \(pass params"):
+    with pytest.raises(ValueError, match=r"depend on x_e and the parameters only, got phi_e, y_e$"):
         numeric.function_of([control.x_e], V1)
+    with pytest.raises(ValueError, match=r"got k1 \(pass params=\.\.\.\?\)$"):   # a gain, not given
+        numeric.function_of([control.x_e], GAINS[0] * control.x_e)
     with pytest.raises(ValueError, match=r"got omega\(t\)$"):   # a function of time, too
         numeric.function_of([kinematics.phi], kinematics.phi + kinematics.omega, TABLE_I)
     with pytest.raises(ValueError, match="params must be a RobotParameters"):

@@ -48,7 +48,8 @@ def test_the_numeric_linearised_loop_is_the_symbolic_one():
 def test_error_state_function_refuses_anything_but_the_errors():
     V1 = numeric.error_state_function(control.lyapunov_V1())
     assert V1(0.0, 2.0, math.pi, 9.0, 9.0) == pytest.approx(4.0)
-    with pytest.raises(ValueError, match="x_e, y_e, phi_e, e4, e5 only"):
+    with pytest.raises(ValueError, match=r"depend on x_e, y_e, phi_e, e_4, e_5 and the parameters only, "
+                                         r"got k1, k2, omega\(t\), omega_r\(t\), v\(t\), v_r\(t\) "):
         numeric.error_state_function(control.lyapunov_V2())   # holds v, omega and the reference
     V2 = numeric.error_state_function(control.lyapunov_V2_errors())   # (24): V1 + e4^2/2 + e5^2/2
     assert V2(0.0, 0.0, 0.0, 3.0, 4.0) == pytest.approx(12.5)
