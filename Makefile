@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test test-unit bench book test-book mutate exercises course format clean-venv python-version
+.PHONY: reproduce test test-unit bench book test-book mutate exercises course format generate clean-venv python-version
 
 # The interpreter is checked first, in one line: the floor is pyproject's requires-python (the pin
 # that needs it is soupsieve==4.1.4: Python >= 3.11.5; Debian bookworm's 3.11.2 cannot install it).
@@ -78,6 +78,11 @@ test-book: book
 # in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
 mutate: $(STAMP)
 	$(PY) tools/mutate.py
+
+# ddmr/generated.py written again from ddmr's symbolic model and law, after a change to them
+# (tests/test_codegen.py fails while it is stale; until then ddmr builds the functions in memory).
+generate: $(STAMP)
+	$(PY) -m ddmr.codegen
 
 # The notebooks' code cells formatted to 86 columns (pyproject's [tool.ruff]); outputs untouched.
 # After a reformat of derivations/, `make mutate` names any target string the formatter moved.

@@ -1,10 +1,16 @@
-"""The test run never writes into the working tree.
+"""The test run never writes into the working tree, and it is where the perturbation sweep is
+switched on.
 
 Every file the code under test writes through ddmr.plotting (figures, tables, key_numbers.json)
 goes to a temporary folder: $DDMR_FIGURES_DIR is set for the whole run, and, before nbval starts
 a notebook's kernel, to a folder of that notebook's own.  After the notebook's last cell one more
 test item, "written files", holds each file it wrote against the file of the same name in the
 tree's figures/ (what `make reproduce` last wrote; tools/outputs.py says how strictly).
+
+`--perturb SIZE` (the perturbation sweep, tests/test_perturbation.py) gives every notebook kernel
+an IPython start-up file that calls ddmr.layout.perturb_starts(SIZE), in an IPython folder of the
+run's own ($IPYTHONDIR, read by IPython, not by ddmr): every integrator's initial state then moves
+by the relative SIZE.  Without the option nothing is perturbed.
 """
 from __future__ import annotations
 
@@ -31,9 +37,32 @@ outputs = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(outputs)
 
 
+def pytest_addoption(parser):
+    parser.addoption("--perturb", metavar="SIZE", type=float, default=None,
+                     help="move every integrator's initial state by the relative SIZE, in (0, 1e-6] "
+                          "(such as 1e-12), in each notebook's kernel: the perturbation sweep")
+
+
 def pytest_configure(config):
     config._ddmr_outputs = pathlib.Path(tempfile.mkdtemp(prefix="ddmr-test-outputs-"))
     os.environ[OUTPUT_VARIABLE] = str(config._ddmr_outputs / "unit-tests")
+    size = config.getoption("--perturb")
+    if size is not None:
+        if not 0 < size <= 1e-6:
+            raise pytest.UsageError(f"--perturb must be a relative size in (0, 1e-6], such as "
+                                    f"1e-12, got {size!r}")
+        os.environ["IPYTHONDIR"] = str(perturbing_ipython_dir(config._ddmr_outputs, size))
+
+
+def perturbing_ipython_dir(folder, size):
+    """An IPython folder in `folder` whose start-up file calls ddmr.layout.perturb_starts(size)
+    in every kernel started with it as $IPYTHONDIR."""
+    ipython = pathlib.Path(folder) / "ipython"
+    startup = ipython / "profile_default" / "startup"
+    startup.mkdir(parents=True)
+    (startup / "00-ddmr-perturb.py").write_text(
+        f"import ddmr.layout\nddmr.layout.perturb_starts({size!r})\n")
+    return ipython
 
 
 def pytest_unconfigure(config):

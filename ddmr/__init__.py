@@ -1,31 +1,38 @@
 """ddmr: the model, controller and simulation of Mao and Dai's two-wheeled robot.
 
-The entry points are importable from ddmr itself, each loaded on first use (a
-derivation that needs only the symbolic model does not import SciPy, and nothing
-but the MuJoCo closed loop needs MuJoCo):
+The entry points and the records they take are importable from ddmr itself, each loaded on first
+use (a derivation that needs only the symbolic model does not import SciPy, and nothing but the
+MuJoCo closed loop needs MuJoCo):
 
 >>> import ddmr
 >>> sim = ddmr.simulate()        # Sec. V's main scenario, Table I
 >>> round(ddmr.key_numbers(sim)["tau_L_0"]["value"], 3)
 6.726
+>>> printed = ddmr.simulate(loop=ddmr.LoopConfig(law="printed"), t_final=0.1)
 
-  simulate, simulate_sampled,    one closed loop (ddmr.simulation)
-  evaluate, Simulation
-  simulate_batch, BatchResult    many closed loops at once (ddmr.batch)
+  simulate, simulate_sampled,    one closed loop (ddmr.simulation), with its options
+  evaluate, Simulation,          Solver (solve_ivp's) and Sampling (the sampled law's)
+  Solver, Sampling
+  simulate_batch, BatchResult,   many closed loops at once (ddmr.batch), with its options
+  FixedStep, Torques             FixedStep (the tableau, the steps) and Torques (limit, disturbance)
+  Start                          where a run starts: poses and velocity (ddmr.scenario)
+  LoopConfig                     the law, the error pose, the plant's point (ddmr.codegen)
+  SimulationError                a run that blew up or was given up (ddmr.layout)
   key_numbers                    the numbers Sec. V is compared on (ddmr.summary)
   settle_time                    when a run settles (ddmr.metrics)
   closed_loop_run                the closed loop in MuJoCo (ddmr.contact_model)
   TABLE_I, RobotParameters       the robot and its gains (ddmr.parameters)
 
-Every formula and number the notebooks use lives here once.  The modules, ground
-floor first (each imports only modules above it in this list):
+Every formula and number the notebooks use lives here once.  The modules, ground floor first
+(each imports only modules above it in this list):
 
 files             atomic file writes: a temporary file, renamed onto the target
-checks            input checks (ValueError naming the argument)
+checks            input checks (ValueError naming the argument; TypeError for a wrong type)
 formatting        numbers rounded to significant figures, as printed and published
-parameters        Table I (TABLE_I) and the RobotParameters dataclass
+layout            the loop's state, a reference's values, the generated functions' arguments
+parameters        Table I (TABLE_I), the RobotParameters dataclass, the one robot check
 symbols           the SymPy symbols shared by every derivation
-scenario          Sec. V's reference and initial conditions, stated once
+scenario          Sec. V's reference and start (Start), stated once
 paper             the numbers and shapes Sec. V quotes, typed once as printed
 kinematics        positions, constraints Lambda (4), velocity maps S (6), A or C
 dynamics          Lagrange's equations (8)-(9), reduced model (10), torque law (11)
@@ -34,35 +41,45 @@ point_a_control   a law under which the paper's point A tracks (beyond the paper
 display           derivations shown as LaTeX; where two expressions differ
 calculus          identities modulo sin^2 + cos^2 = 1, derivatives along (15)
 tableaus          Runge-Kutta tableaus (DOP853, RK4), their sources, the one step
-loop_expressions  the loop's expressions in plain symbols, their argument order
-source_cache      the disk cache of generated source: where, whose, read, written
-numeric           the one numeric layer: model and law as fast functions, cached
-closed_loop       one closed-loop run: its record (Simulation), its shared checks
-simulation        the loop integrated: simulate(), simulate_sampled(), evaluate()
+codegen           the loop's configurations, expressions and generated code, its hash
+generated         the loop's generated functions, as codegen wrote them (do not edit)
+numeric           the one numeric layer: the model and the law as fast functions
+coulomb           the wheels' regularised Coulomb friction, implicit over a step
+simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate(), its record
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
 metrics           run metrics: extremes, settling times
-batch_inputs      simulate_batch's arguments checked: parameters, initial states
 batch             many closed loops at once, as numpy arrays
 summary           the key numbers of a run: units, definitions, the paper's values
 reproduction      the comparison with Sec. V: readings, verdicts, tables
-plotting          one figure style, deterministic SVG/PNG saving, atomic writes
-figure_parts      what every figure shares: Sec. V's marks, one legend, limits
+plotting          one figure style, deterministic SVG/PNG saving, where files go
 figures           Figs 3-9 and the comparison figures (imports matplotlib)
 animation         the robot to scale, moving: a byte-stable GIF (matplotlib)
 schematic         the robot from ddmr's geometry: the lost Fig. 1 (matplotlib)
 mjcf              the robot on a floor for MuJoCo, without MuJoCo
-coulomb           the wheels' regularised Coulomb friction, implicit over a step
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
 """
 import importlib
 import pathlib
 
-from .parameters import TABLE_I, RobotParameters
+
+def _source_stats():
+    """{file name: (size, modification time)} of ddmr's modules, as they are on disk now."""
+    return {path.name: (info.st_size, info.st_mtime_ns)
+            for path in pathlib.Path(__file__).parent.glob("*.py") for info in [path.stat()]}
+
+
+#: ddmr's modules as this process imported them (every submodule is imported after this
+#: package): ddmr.codegen trusts ddmr/generated.py, and writes it, only while they are unchanged.
+_IMPORTED_SOURCES = _source_stats()
+
+from .parameters import TABLE_I, RobotParameters  # noqa: E402
 
 #: The entry points re-exported here: name -> the module that defines it (loaded on first use).
 ENTRY_POINTS = {
     "simulate": "simulation", "simulate_sampled": "simulation", "evaluate": "simulation",
-    "Simulation": "simulation", "simulate_batch": "batch", "BatchResult": "batch",
+    "Simulation": "simulation", "Solver": "simulation", "Sampling": "simulation",
+    "simulate_batch": "batch", "BatchResult": "batch", "FixedStep": "batch", "Torques": "batch",
+    "Start": "scenario", "LoopConfig": "codegen", "SimulationError": "layout",
     "key_numbers": "summary", "settle_time": "metrics", "closed_loop_run": "contact_model",
 }
 

@@ -49,9 +49,9 @@ WHEEL_COLOR = "0.15"
 
 def axle_midpoint(sim, i):
     """(x_C, y_C, phi) of run `sim` at grid index i.  The run's (x, y) is its tracked point:
-    C in the main scenario, A when it was run with plant_point="A" (then C = A - d e_phi)."""
+    C in the main scenario, A when it was run with plant_point "A" (then C = A - d e_phi)."""
     x, y, phi = float(sim.x[i]), float(sim.y[i]), float(sim.phi[i])
-    if sim.settings.get("plant_point", "C") == "A":
+    if sim.loop.plant_point == "A":
         d = sim.params.d
         x, y = x - d * np.cos(phi), y - d * np.sin(phi)
     return x, y, phi
@@ -192,13 +192,13 @@ def animation_figure(sim, step=FRAME_STEP, dpi=72):
 
     def update(k):
         i = indices[k]
-        x, y, phi = axle_midpoint(sim, i)
+        x_C, y_C, heading = axle_midpoint(sim, i)
         for trail, robot, reference in zip(trails, robots, references):
             trail.set_data(sim.x[: i + 1], sim.y[: i + 1])
-            robot.set_pose(x, y, phi)
+            robot.set_pose(x_C, y_C, heading)
             reference.set_pose(float(sim.x_r[i]), float(sim.y_r[i]), float(sim.phi_r[i]))
-        close.set_xlim(x - half, x + half)
-        close.set_ylim(y - half, y + half)
+        close.set_xlim(x_C - half, x_C + half)
+        close.set_ylim(y_C - half, y_C + half)
         clock.set_text(f"$t$ = {sim.t[i]:.1f} s")
 
     return fig, (whole, close), update, indices

@@ -3,10 +3,11 @@ arrays of runs, one evaluation of the right-hand side advancing every run.
 
 The loop is ddmr.simulation's, from the same generated functions (ddmr.numeric), with the robot
 parameters and gains as arguments, so that each run can have its own plant, controller, torque
-limit, torque disturbance and initial conditions (ddmr.batch_inputs checks them).  A torque
-disturbance tau_d of (7) enters the reduced model (10) as S^T tau_d, which the plant sees as the
-wheel torques tau - B_nu^-1 S^T tau_d (extensions/04_disturbances.ipynb derives this).  A run whose
-state becomes non-finite or exceeds state_limit is frozen and reported; the others go on.
+limit, torque disturbance and start: every input given as an array over runs gives each run its
+own value, and the number of runs is the length those arrays share.  A torque disturbance tau_d
+of (7) enters the reduced model (10) as S^T tau_d, which the plant sees as the wheel torques
+tau - B_nu^-1 S^T tau_d (extensions/04_disturbances.ipynb derives this).  A run whose state
+becomes non-finite or exceeds the state limit is frozen and reported; the others go on.
 ddmr.metrics.settle_time(result) gives each run's settling time.
 """
 from __future__ import annotations
@@ -14,37 +15,256 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+from collections.abc import Mapping
 
 import numpy as np
 
 from . import numeric, tableaus
-from .batch_inputs import (BATCH_SIGNAL_NAMES, FIELDS, RECORDABLE, checked_inputs,
-                           parameter_arrays)
-from .checks import check_reference, perturbed
+from .checks import column, of_type, positive, real
+from .codegen import LoopConfig
 from .control import wrap_angle
-from .parameters import TABLE_I
-from .scenario import POSE0, REFERENCE_POSE0, T_FINAL, VELOCITY0, paper_reference
-from .simulation import MAX_OUTPUT_POINTS, STATE_LIMIT, STATE_NAMES
+from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, ROBOT_STATE, STAGE,
+                     STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES, VELOCITY, arguments,
+                     check_reference, check_start, joined, positions)
+from .parameters import TABLE_I, RobotParameters, robot_parameters
+from .scenario import T_FINAL, Start, paper_reference
+from .simulation import MAX_OUTPUT_POINTS
+from .symbols import GAINS, PARAMETERS
 
-__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "METHOD", "STEP", "OUTPUT_STEP", "METHODS",
+__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "FixedStep", "Torques",
            "parameter_arrays", "BatchResult", "simulate_batch", "WORK_BYTES_PER_RUN",
            "memory_limit"]
 
-
-#: Default method, integration step (s) and output grid step (s).  A batch costs its number of
-#: right-hand-side evaluations, so the default is a high-order formula at a large step: DOP853's
-#: 12-stage tableau at 0.02 s (6000 stages for 10 s).  On the main scenario it agrees with
-#: ddmr.simulation.simulate to better than 1e-7 in every state (tests/test_batch.py).
-METHOD = "DOP853"
-STEP = 0.02
-OUTPUT_STEP = 0.02
-
-#: Explicit Runge-Kutta tableaus (A, b, c, order) by name: "DOP853", the 12-stage, 8th-order
-#: Dormand-Prince formula, and "RK4", the classical 4-stage formula (ddmr.tableaus, with sources).
-METHODS = {"DOP853": tableaus.dop853, "RK4": tableaus.rk4}
+#: The fields of RobotParameters, in the order the generated functions take them.
+FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
+#: Signals a batch records besides the states (a single run's are ddmr.layout.SIGNAL_NAMES): the
+#: controller's outputs (ddmr.layout.LAW_OUTPUTS), the commanded torques (11) and the applied
+#: torques (after saturation, before the disturbance).
+BATCH_SIGNAL_NAMES = LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")
+#: What simulate_batch can record on its output grid (all by default).
+RECORDABLE = STATE_NAMES + BATCH_SIGNAL_NAMES
 
 
-# --- result -------------------------------------------------------------------------------------
+# --- the options ----------------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class FixedStep:
+    """How simulate_batch integrates: an explicit Runge-Kutta tableau at a fixed step.
+
+    A batch costs its number of right-hand-side evaluations, so the default is a high-order
+    formula at a large step: DOP853's 12-stage tableau at 0.02 s (6000 stages for 10 s).  On the
+    main scenario it agrees with ddmr.simulation.simulate to better than 1e-7 in every state
+    (tests/test_batch.py).
+
+    Attributes
+    ----------
+    tableau : {"DOP853", "RK4"}
+        A key of ddmr.tableaus.TABLEAUS.
+    step, output_step : float
+        The integration step and the output grid step (s), > 0; both are shortened so that
+        t_final is a whole number of output steps and an output step a whole number of steps.
+    state_limit : float
+        A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
+        BatchResult.diverged; the others go on.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, if a value is out of its range.
+    """
+
+    tableau: str = "DOP853"
+    step: float = 0.02
+    output_step: float = 0.02
+    state_limit: float = STATE_LIMIT
+
+    def __post_init__(self):
+        if self.tableau not in tableaus.TABLEAUS:
+            raise ValueError(f"tableau must be one of {tuple(tableaus.TABLEAUS)}, got {self.tableau!r}")
+        for name in ("step", "output_step", "state_limit"):
+            object.__setattr__(self, name, positive(name, getattr(self, name)))
+
+
+@dataclasses.dataclass(frozen=True)
+class Torques:
+    """How the commanded torques (11) reach the plant's wheels: clipped to [-limit, limit], then
+    less a disturbance tau_d of (7) on the wheels.
+
+    Attributes
+    ----------
+    limit : None, float or array over runs
+        The torque limit (N m), > 0 (inf allowed); None: no clipping.
+    disturbance : None or callable
+        t -> (tau_dR, tau_dL), numbers or arrays over runs (N m): the plant gets tau - tau_d.
+        Checked at t = 0 when the batch starts and at every call after.
+
+    Raises
+    ------
+    ValueError
+        If limit is not a number > 0 or an array of them, or disturbance is not callable.
+    """
+
+    limit: object = None
+    disturbance: object = None
+
+    def __post_init__(self):
+        if self.limit is not None:
+            limit = real("torque limit", column("torque limit", self.limit), allow_inf=True)
+            object.__setattr__(self, "limit", None if np.all(np.isinf(limit)) else limit)
+        if self.disturbance is not None and not callable(self.disturbance):
+            raise ValueError(f"disturbance must be None or callable t -> (tau_dR, tau_dL), "
+                             f"got {self.disturbance!r}")
+
+
+# --- the robots, as numbers or arrays over runs -----------------------------------------------------
+
+def parameter_arrays(base=TABLE_I, **fields):
+    """{field: value} for simulate_batch: the fields of ``base``, those given as arrays over runs.
+
+    Parameters
+    ----------
+    base : RobotParameters, optional
+        The values of the fields not given.
+    **fields
+        Fields of RobotParameters, each a number or an array over runs.
+
+    Returns
+    -------
+    dict
+        Every field of RobotParameters, in the order FIELDS.
+
+    Raises
+    ------
+    TypeError
+        If base is not a RobotParameters.
+    ValueError
+        If a field name is unknown.
+
+    Examples
+    --------
+    >>> fields = parameter_arrays(TABLE_I, m_a=[10.0, 20.0])
+    >>> fields["m_a"], fields["k1"] == TABLE_I.k1
+    ([10.0, 20.0], True)
+    """
+    robot_parameters("base", base)
+    unknown = sorted(set(fields) - set(FIELDS))
+    if unknown:
+        raise ValueError(f"unknown parameter fields {unknown}; the fields are {FIELDS}")
+    return {name: fields.get(name, getattr(base, name)) for name in FIELDS}
+
+
+def _parameter_columns(name, params):
+    """{field: float or array} from a RobotParameters, a sequence of them, or a mapping."""
+    if isinstance(params, RobotParameters):
+        return {f: float(getattr(params, f)) for f in FIELDS}
+    if isinstance(params, Mapping):
+        missing, unknown = sorted(set(FIELDS) - set(params)), sorted(set(params) - set(FIELDS))
+        if missing or unknown:
+            raise ValueError(f"{name} must have exactly the fields {FIELDS}; missing {missing}, "
+                             f"unknown {unknown} (see parameter_arrays)")
+        columns = {f: column(f"{name}[{f!r}]", params[f]) for f in FIELDS}
+    elif isinstance(params, (list, tuple)):
+        if not params:
+            raise ValueError(f"{name} is empty: a batch needs at least one run")
+        for i, p in enumerate(params):
+            robot_parameters(f"{name}[{i}]", p)
+        columns = {f: column(f"{name}[{f!r}]", [getattr(p, f) for p in params]) for f in FIELDS}
+    else:
+        raise TypeError(f"{name} must be a RobotParameters, a list of them, or a mapping of "
+                        f"fields to arrays (parameter_arrays), got {params!r}")
+    for f, value in columns.items():
+        real(f"{name}[{f!r}]", value, strict=f != "d")
+    return columns
+
+
+def _batch_size(named_columns):
+    """The common number of runs of all array inputs (1 if none); ValueError names mismatched
+    ones."""
+    lengths = {label: np.size(value) for label, value in named_columns if np.ndim(value) == 1}
+    sizes = sorted(set(lengths.values()))
+    if len(sizes) > 1:
+        first = {}  # one label per (input, length): "plant_params['m_a']: 3", not every field
+        for label, size in lengths.items():
+            first.setdefault((label.split("[")[0], size), label)
+        shown = ", ".join(f"{label}: {size}" for (_, size), label in first.items())
+        raise ValueError(f"array inputs must all have the same number of runs, got {shown}")
+    return sizes[0] if sizes else 1
+
+
+def _disturbance_values(disturbance, t):
+    """disturbance(t) checked: two entries, each a number or a 1-D array, all finite.
+
+    Checked at t = 0 and, by _checked_disturbance, at every later call."""
+    value = disturbance(t)
+    try:
+        pair = [np.asarray(component, dtype=float) for component in value]
+    except (TypeError, ValueError):
+        raise ValueError(f"disturbance must return (tau_dR, tau_dL), got {value!r} at t = {t}") from None
+    if len(pair) != 2 or any(c.ndim > 1 for c in pair):
+        raise ValueError(f"disturbance must return (tau_dR, tau_dL), each a number or a 1-D array "
+                         f"over runs, got {value!r} at t = {t}")
+    for name, c in zip(("tau_dR", "tau_dL"), pair):
+        real(f"disturbance {name} at t = {t}", c, low=None)
+    return pair
+
+
+def _checked_disturbance(disturbance):
+    """disturbance wrapped so that every call is checked like the first, with the same shapes."""
+    shapes = [np.shape(c) for c in _disturbance_values(disturbance, 0.0)]
+
+    def checked(t):
+        pair = _disturbance_values(disturbance, t)
+        if [np.shape(c) for c in pair] != shapes:
+            raise ValueError(f"disturbance changed shape at t = {t:g}: {[np.shape(c) for c in pair]} "
+                             f"instead of {shapes} at t = 0")
+        return pair
+    return checked
+
+
+@dataclasses.dataclass(frozen=True)
+class _Inputs:
+    """simulate_batch's arguments, checked: parameter columns, the start, limits, the batch size."""
+
+    plant: dict
+    controller: dict
+    limit: object
+    record: tuple
+    disturbance_at: object
+    n: int
+
+
+def _checked_inputs(plant_params, controller_params, reference, t_final, start, loop, torques,
+                    record, solver):
+    """Every argument of simulate_batch checked (TypeError for a wrong type, ValueError naming a
+    bad value), as _Inputs."""
+    plant = _parameter_columns("plant_params", plant_params)
+    controller = plant if controller_params is None else _parameter_columns("controller_params",
+                                                                           controller_params)
+    check_reference(reference)
+    positive("t_final", t_final)
+    of_type("start", start, Start, "such as Start(pose=([0.0, 0.1], 0.0, 0.0))")
+    of_type("loop", loop, LoopConfig, "such as LoopConfig(law='point_A')")
+    of_type("torques", torques, Torques, "such as Torques(limit=2.0)")
+    of_type("solver", solver, FixedStep, "such as FixedStep(step=0.01)")
+    record = (record,) if isinstance(record, str) else tuple(record)
+    unknown = [r for r in record if r not in RECORDABLE]
+    if unknown:
+        raise ValueError(f"record must name items of {RECORDABLE}, got {unknown}")
+
+    named = ([(f"plant_params[{f!r}]", c) for f, c in plant.items()]
+             + [(f"controller_params[{f!r}]", c) for f, c in controller.items()]
+             + [(f"start.{field}", c) for field in ("pose", "velocity", "reference_pose")
+                for c in getattr(start, field)]
+             + ([("torques.limit", torques.limit)] if torques.limit is not None else []))
+    disturbance_at = None
+    if torques.disturbance is not None:
+        named += [(f"disturbance(0)[{i}]", column(f"disturbance(0)[{i}]", c))
+                  for i, c in enumerate(_disturbance_values(torques.disturbance, 0.0))]
+        disturbance_at = _checked_disturbance(torques.disturbance)
+    return _Inputs(plant, controller, torques.limit, record, disturbance_at, _batch_size(named))
+
+
+# --- the result -------------------------------------------------------------------------------------
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class BatchResult:
@@ -64,15 +284,18 @@ class BatchResult:
     peak_abs_tau_cmd : numpy.ndarray
         The same for the commanded torques (11), before saturation.
     diverged : numpy.ndarray
-        bool (n_runs,): the state became non-finite or exceeded state_limit.
+        bool (n_runs,): the state became non-finite or exceeded the state limit.
     t_diverged : numpy.ndarray
         When it was detected (NaN for the runs that did not diverge).
+    loop : ddmr.codegen.LoopConfig
+        The law, the error pose and the plant point of every run.
     settings : dict
-        The arguments that made the batch (step, law, plant_point, ...).
+        How the batch was integrated: the solver's fields (the steps as used), t_final, n_runs,
+        the torque limit and whether a disturbance was given.
 
     Examples
     --------
-    >>> result = simulate_batch(torque_limit=[2.0, np.inf], t_final=0.1)
+    >>> result = simulate_batch(torques=Torques(limit=[2.0, np.inf]), t_final=0.1)
     >>> result.peak_abs_tau.round(3).tolist()
     [2.0, 6.726]
     >>> result.peak_abs_tau_cmd.round(3).tolist()
@@ -86,6 +309,7 @@ class BatchResult:
     peak_abs_tau_cmd: np.ndarray
     diverged: np.ndarray
     t_diverged: np.ndarray
+    loop: LoopConfig
     settings: dict
 
     @property
@@ -103,16 +327,16 @@ class BatchResult:
         return np.hypot(self["x_e"], self["y_e"])
 
 
-# --- the integrator -------------------------------------------------------------------------------
+# --- the integrator ---------------------------------------------------------------------------------
 
 def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=paper_reference,
-                   t_final=T_FINAL, step=STEP, output_step=OUTPUT_STEP, method=METHOD,
-                   pose0=POSE0, velocity0=VELOCITY0, reference_pose0=REFERENCE_POSE0,
-                   plant_point="C", law="corrected", error_pose="corrected", torque_limit=None,
-                   disturbance=None, n_runs=None, record=RECORDABLE, state_limit=STATE_LIMIT):
+                   t_final=T_FINAL, start=Start(), loop=LoopConfig(), torques=Torques(),
+                   record=RECORDABLE, solver=FixedStep()):
     """Integrate many closed loops at once, from t = 0 to t_final, at a fixed step.
 
-    Every input given as an array over runs gives each run its own value; the others are shared.
+    Every input given as an array over runs (a parameter, an entry of the start, the torque limit,
+    the disturbance's values) gives each run its own value; the others are shared.  The number of
+    runs is the length the arrays share (1 if none is an array).
 
     Parameters
     ----------
@@ -126,32 +350,17 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         t -> (v_r, omega_r, v_r', omega_r'), shared by every run; the paper's by default.
     t_final : float, optional
         The end of the runs (s).
-    step, output_step : float, optional
-        The integration step and the output grid step (s); both are shortened so that t_final
-        is a whole number of output steps and an output step a whole number of steps.
-    method : {"DOP853", "RK4"}, optional
-        A key of METHODS.
-    pose0, velocity0, reference_pose0 : sequence, optional
-        (x, y, phi), (v, omega), (x_r, y_r, phi_r) at t = 0, each entry a number or an array over
+    start : ddmr.scenario.Start, optional
+        The start of every run (the paper's by default), each entry a number or an array over
         runs.  The wheel angles start at 0.
-    plant_point : {"C", "A"}, optional
-        The point the plant's (x, y) is (as in ddmr.simulation.simulate).
-    law : {"corrected", "printed", "point_A"}, optional
-        (27) as derived or as printed, or ddmr.point_a_control's law.
-    error_pose : {"corrected", "printed"}, optional
-        (14) as derived or as printed.
-    torque_limit : None, float or array, optional
-        Applied torques are clipped to [-limit, limit] (a limit > 0; inf allowed).
-    disturbance : None or callable, optional
-        t -> (tau_dR, tau_dL), numbers or arrays over runs: the plant gets tau - tau_d (a
-        disturbance of (7) on the wheels).
-    n_runs : int, optional
-        The number of runs, needed only when no other input is an array.
+    loop : ddmr.codegen.LoopConfig, optional
+        The law, the error pose and the plant's tracked point (as in ddmr.simulation.simulate).
+    torques : Torques, optional
+        The torque limit and the disturbance on the wheels (none by default).
     record : sequence of str, optional
         Which of RECORDABLE to keep on the output grid (n_runs x n_out floats each).
-    state_limit : float, optional
-        A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
-        BatchResult.diverged; the others go on.
+    solver : FixedStep, optional
+        The tableau, the step, the output step and the state limit.
 
     Returns
     -------
@@ -160,12 +369,13 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
 
     Raises
     ------
+    TypeError
+        If an argument is not of its type (a robot, the start, the loop, torques, solver).
     ValueError
         Naming a bad input: an unknown name, a non-finite or non-positive parameter, parameters
         the model cannot be computed with (ddmr.numeric.LoopFunctions.arguments), arrays of
-        different numbers of runs, an empty batch, a run that starts beyond state_limit, a
-        reference that is not 4 finite numbers at some stage, or a batch that would need more
-        than memory_limit().
+        different numbers of runs, a run that starts beyond the state limit, a reference that is
+        not 4 finite numbers at some stage, or a batch that would need more than memory_limit().
 
     Examples
     --------
@@ -178,48 +388,45 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
     >>> [round(float(x), 3) for x in result.final["x"]]
     [0.083, 0.058]
     """
-    inputs = checked_inputs(plant_params, controller_params, reference, t_final, step, output_step,
-                            method, tuple(METHODS), pose0, velocity0, reference_pose0, plant_point,
-                            law, error_pose, torque_limit, disturbance, n_runs, record, state_limit)
+    inputs = _checked_inputs(plant_params, controller_params, reference, t_final, start, loop,
+                             torques, record, solver)
     t_final = float(t_final)
-    n_out, k, n_steps, h = _grid(t_final, step, output_step)
-    _check_memory(inputs.n, n_out, inputs.record)
-    t_out = np.linspace(0.0, t_final, n_out + 1)
-    functions = numeric.loop_functions(law, error_pose, plant_point, "numpy")
-    arguments = functions.arguments(inputs.controller, inputs.plant)
-    args, plant_args = arguments.stage, arguments.nu
-    rhs = _right_hand_side(functions, args, plant_args, reference, inputs.limit, inputs.disturbance_at)
-
-    # The robot's state (7, n): x, y, phi, v, omega, theta_R, theta_L.  The reference pose (3, m)
-    # is one column when every run starts it at the same pose (then it costs nothing per run).
+    n_out, k, n_steps, h = _grid(t_final, solver.step, solver.output_step)
     n = inputs.n
-    m = n if any(np.ndim(c) for c in inputs.ref_pose) else 1
-    robot = np.empty((7, n))
-    for i, c in enumerate((*perturbed("pose0", inputs.pose), *perturbed("velocity0", inputs.velocity),
-                           0.0, 0.0)):
-        robot[i] = c
-    ref = np.empty((3, m))
-    for i, c in enumerate(perturbed("reference_pose0", inputs.ref_pose)):
-        ref[i] = c
-    _check_start(robot, ref, state_limit)
+    _check_memory(n, n_out, inputs.record)
+    t_out = np.linspace(0.0, t_final, n_out + 1)
+    functions = numeric.loop_functions(loop, "numpy")
+    arguments_ = functions.arguments(inputs.controller, inputs.plant)
+    rhs = _right_hand_side(functions, arguments_.stage, arguments_.nu, reference, inputs.limit,
+                           inputs.disturbance_at)
+
+    # The robot's state (7, n) and the reference's pose (3, m): one column when every run starts
+    # the reference at the same pose (then it costs nothing per run).
+    initial = start.state()   # the start's entries, each a number or an array over runs
+    m = n if any(np.ndim(initial[name]) for name in REFERENCE_POSE) else 1
+    robot, ref = np.empty((len(ROBOT_STATE), n)), np.empty((len(REFERENCE_POSE), m))
+    for block, names in ((robot, ROBOT_STATE), (ref, REFERENCE_POSE)):
+        for i, name in enumerate(names):
+            block[i] = initial[name]
+    check_start(np.vstack(joined(robot, np.broadcast_to(ref, (len(REFERENCE_POSE), n)))),
+                solver.state_limit)
 
     recorder = _Recorder(inputs.record, n, n_out)
-    robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, METHODS[method](), n_steps, k, h,
-                                               state_limit, recorder)
+    robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, tableaus.TABLEAUS[solver.tableau](),
+                                               n_steps, k, h, solver.state_limit, recorder)
     with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
-        out, tau_R_, tau_L_ = rhs(t_final, robot, ref, np.empty((7, n)), np.empty((3, m)))
-    recorder.keep(n_out, robot, ref, out, tau_R_, tau_L_)
+        out, applied = rhs(t_final, robot, ref, np.empty_like(robot), np.empty_like(ref))
+    recorder.keep(n_out, robot, ref, out, applied)
     diverged = ~alive
     data = recorder.finish(t_out, diverged, t_diverged)
     final = {name: np.broadcast_to(row, (n,)).copy()
-             for name, row in zip(STATE_NAMES, list(robot) + list(ref))}
-    settings = dict(plant_point=plant_point, law=law, error_pose=error_pose, method=method,
-                    t_final=t_final, step=h, output_step=t_final / n_out, n_runs=n,
-                    state_limit=float(state_limit), torque_limit=inputs.limit,
-                    disturbance=disturbance is not None)
+             for name, row in zip(STATE_NAMES, joined(robot, ref))}
+    settings = dict(tableau=solver.tableau, t_final=t_final, step=h, output_step=t_final / n_out,
+                    state_limit=solver.state_limit, n_runs=n, torque_limit=inputs.limit,
+                    disturbance=torques.disturbance is not None)
     return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
                        peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
-                       settings=settings)
+                       loop=loop, settings=settings)
 
 
 #: Bytes a batch needs per run besides its recorded signals: the stages of the Runge-Kutta
@@ -243,19 +450,7 @@ def _check_memory(n, n_out, record):
         raise ValueError(f"{n} runs recording {len(record)} signals at {n_out + 1} output times need "
                          f"about {need / 2**30:.3g} GiB, more than the limit of {limit / 2**30:.3g} GiB "
                          f"(half this machine's memory); record fewer signals (record=), coarsen "
-                         f"output_step, or split the runs over several calls")
-
-
-def _check_start(robot, ref, state_limit):
-    """Refuse runs that start beyond state_limit (they would be flagged diverged at the first
-    step), naming the first and its largest state."""
-    states = np.vstack([robot, np.broadcast_to(ref, (3, robot.shape[1]))])
-    beyond = np.abs(states).max(axis=0) > state_limit
-    if beyond.any():
-        i = int(np.flatnonzero(beyond)[0])
-        j = int(np.argmax(np.abs(states[:, i])))
-        raise ValueError(f"run {i} starts beyond state_limit = {state_limit:g}: {STATE_NAMES[j]} = "
-                         f"{states[j, i]:g} (raise state_limit, or start nearer the origin)")
+                         f"the output step, or split the runs over several calls")
 
 
 def _grid(t_final, step, output_step):
@@ -271,29 +466,30 @@ def _grid(t_final, step, output_step):
 
 def _right_hand_side(functions, args, plant_args, reference, limit, disturbance_at):
     """rhs(t, robot, ref, d_robot, d_ref): write the rates at (t, robot, ref) into d_robot (7, n)
-    and d_ref (3, m); return the stage outputs and the applied torques."""
-    before, nu_dot, ref_rates = functions.stage, functions.nu_dot, functions.reference_rates
+    and d_ref (3, m) (ddmr.layout's ROBOT_STATE and REFERENCE_POSE orders); return the stage
+    outputs and the applied torques (tau_R, tau_L)."""
+    stage, nu_dot, ref_rates = functions.stage, functions.nu_dot, functions.reference_rates
+    kinematic, velocity = positions(KINEMATIC, ROBOT_STATE), positions(VELOCITY, ROBOT_STATE)
+    heading_r = REFERENCE_POSE.index("phi_r")
 
     def rhs(t, robot, ref, d_robot, d_ref):
-        xx, yy, ph, vv, om = robot[:5]
-        x_r_, y_r_, phi_r_ = ref
         # checked at every call: a NaN would otherwise mark every run diverged, naming nothing
-        v_r, om_r, v_r_dot, om_r_dot = check_reference(reference, t)
-        out = before(xx, yy, ph, vv, om, x_r_, y_r_, phi_r_, v_r, om_r, v_r_dot, om_r_dot, *args)
-        tau_R_, tau_L_ = out[numeric.TORQUES]
+        values = check_reference(reference, t)
+        out = stage(*arguments(joined(robot, ref), values), *args)
+        applied = out[TORQUES]
         if limit is not None:
-            tau_R_, tau_L_ = np.clip(tau_R_, -limit, limit), np.clip(tau_L_, -limit, limit)
-        plant_R, plant_L = tau_R_, tau_L_
+            applied = tuple(np.clip(tau, -limit, limit) for tau in applied)
+        plant = applied
         if disturbance_at is not None:
-            d_R, d_L = disturbance_at(t)
-            plant_R, plant_L = tau_R_ - d_R, tau_L_ - d_L
-        v_dot, om_dot = nu_dot(vv, om, plant_R, plant_L, *plant_args)
-        x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot = out[numeric.RATES]
-        for i, row in enumerate((x_dot, y_dot, phi_dot, v_dot, om_dot, theta_R_dot, theta_L_dot)):
-            d_robot[i] = row
-        for i, row in enumerate(ref_rates(phi_r_, v_r, om_r)):
-            d_ref[i] = row
-        return out, tau_R_, tau_L_
+            plant = tuple(tau - tau_d for tau, tau_d in zip(applied, disturbance_at(t)))
+        for block, rows, rates in (
+                (d_robot, kinematic, out[RATES]),
+                (d_robot, velocity, nu_dot(*(robot[i] for i in velocity), *plant, *plant_args)),
+                (d_ref, range(len(REFERENCE_POSE)), ref_rates(ref[heading_r], values.v_r,
+                                                              values.omega_r))):
+            for i, row in zip(rows, rates):
+                block[i] = row
+        return out, applied
     return rhs
 
 
@@ -302,30 +498,24 @@ class _Recorder:
 
     def __init__(self, record, n, n_out):
         self.data = {name: np.full((n, n_out + 1), np.nan) for name in record}
-        self.robot_index = {name: i for i, name in enumerate(STATE_NAMES[:7])}
-        self.ref_index = {name: i for i, name in enumerate(STATE_NAMES[7:])}
-        self.out_index = {name: i for i, name in enumerate(numeric.STAGE_OUTPUTS)}
         self.peak, self.peak_cmd = np.zeros(n), np.zeros(n)
 
-    def keep(self, j, robot, ref, out, tau_R_, tau_L_):
-        self.peak = np.fmax(self.peak, np.fmax(np.abs(tau_R_), np.abs(tau_L_)))
-        tau_R_cmd, tau_L_cmd = out[numeric.TORQUES]
-        self.peak_cmd = np.fmax(self.peak_cmd, np.fmax(np.abs(tau_R_cmd), np.abs(tau_L_cmd)))
+    def keep(self, j, robot, ref, out, applied):
+        self.peak = np.fmax(self.peak, np.fmax(*np.abs(applied)))
+        self.peak_cmd = np.fmax(self.peak_cmd, np.fmax(*np.abs(out[TORQUES])))
         if j is None:
             return
+        state = dict(zip(STATE_NAMES, joined(robot, ref)))
+        torque = dict(zip(("tau_R", "tau_L"), applied))
         for name, array in self.data.items():
-            if name in self.robot_index:
-                array[:, j] = robot[self.robot_index[name]]
-            elif name in self.ref_index:
-                array[:, j] = ref[self.ref_index[name]]
-            elif name == "tau_R":
-                array[:, j] = tau_R_
-            elif name == "tau_L":
-                array[:, j] = tau_L_
+            if name in state:
+                array[:, j] = state[name]
+            elif name in torque:
+                array[:, j] = torque[name]
             elif name == "phi_e":   # modulo 2 pi, as ddmr.simulation's (a whole turn is no error)
-                array[:, j] = wrap_angle(out[self.out_index[name]])
+                array[:, j] = wrap_angle(out[STAGE[name]])
             else:
-                array[:, j] = out[self.out_index[name]]
+                array[:, j] = out[STAGE[name]]
 
     def finish(self, t_out, diverged, t_diverged):
         """The recorded arrays, NaN after each diverged run's divergence, read-only."""
@@ -348,11 +538,11 @@ def _integrate(rhs, robot, ref, tableau, n_steps, k, h, state_limit, recorder):
     n, m = robot.shape[1], ref.shape[1]
     alive, t_diverged = np.ones(n, dtype=bool), np.full(n, np.nan)
     n_stages = len(tableau[1])
-    work = (np.empty((n_stages, 7, n)), np.empty((n_stages, 3, m)))
+    work = (np.empty((n_stages,) + robot.shape), np.empty((n_stages,) + ref.shape))
 
-    def rates(t, state, out):
-        signals = rhs(t, state[0], state[1], out[0], out[1])
-        if state is start:  # the first stage: the signals at (t, state), recorded; peak torques
+    def rates(t, stage, out):
+        signals = rhs(t, *stage, *out)
+        if stage is start:  # the first stage: the signals at (t, state), recorded; peak torques
             recorder.keep(i // k if i % k == 0 else None, robot, ref, *signals)
 
     with np.errstate(all="ignore"):  # diverging runs are detected below, not warned about

@@ -1,18 +1,17 @@
 """Input checks shared by the numeric modules (ground floor: imports nothing of ddmr).
 
-Each raises ValueError with a message that names the argument and what it got, so that bad input
-never becomes a silent NaN or a plausible wrong number.
+Each raises ValueError (TypeError for an argument of the wrong type: of_type) with a message
+that names the argument and what it got, so that bad input never becomes a silent NaN or a
+plausible wrong number.
 """
 from __future__ import annotations
 
 import math
 import numbers
-import os
 
 import numpy as np
 
-__all__ = ["choice", "real", "positive", "in_range", "finite_vector", "grid_size",
-           "check_reference", "PERTURBATION", "perturbed"]
+__all__ = ["choice", "of_type", "real", "positive", "in_range", "finite_vector", "column", "grid_size"]
 
 
 def choice(name, value, allowed):
@@ -48,6 +47,47 @@ def choice(name, value, allowed):
     """
     if value not in allowed:
         raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+    return value
+
+
+def of_type(name, value, kind, example=""):
+    """value, if it is an instance of `kind`: the check of a record argument (a RobotParameters,
+    a Start, a LoopConfig, a solver's options).
+
+    Parameters
+    ----------
+    name : str
+        The argument, for the message.
+    value : object
+        The value to check.
+    kind : type
+        The type it must have.
+    example : str, optional
+        How to make one, for the message.
+
+    Returns
+    -------
+    object
+        value, unchanged.
+
+    Raises
+    ------
+    TypeError
+        Naming `name`, the type and the value, if value is of another type (as NumPy and SciPy
+        raise for an argument of the wrong type).
+
+    Examples
+    --------
+    >>> of_type("step", 0.1, float)
+    0.1
+    >>> of_type("step", "0.1", float, "such as 1e-3")
+    Traceback (most recent call last):
+    ...
+    TypeError: step must be a float (such as 1e-3), got '0.1'
+    """
+    if not isinstance(value, kind):
+        raise TypeError(f"{name} must be a {kind.__name__}{f' ({example})' if example else ''}, "
+                        f"got {value!r}")
     return value
 
 
@@ -262,95 +302,51 @@ def grid_size(name, t_final, step, limit):
                          f"more than the limit of {limit}; shorten t_final or coarsen {name}")
 
 
-def check_reference(reference, t=0.0):
-    """A reference's value at t, if it is callable and returns 4 finite numbers there.
+def column(name, value):
+    """value as a float, or as a 1-D float array over runs (a length-1 array counts as a float).
 
-    Parameters
-    ----------
-    reference : callable
-        t -> (v_r, omega_r, v_r', omega_r'), such as ddmr.scenario.paper_reference.
-    t : float, optional
-        The time it is called at (s); default 0.
-
-    Returns
-    -------
-    tuple of float
-        (v_r, omega_r, v_r', omega_r') at t.
-
-    Raises
-    ------
-    ValueError
-        If reference is not callable, or does not return 4 finite numbers at t.
-
-    Examples
-    --------
-    >>> check_reference(lambda t: (2, 2, 0, 1))
-    (2.0, 2.0, 0.0, 1.0)
-    >>> check_reference(lambda t: (2, 2))  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    ValueError: reference must return 4 finite numbers (v_r, ...), got (2, 2) at t = 0.0
-    """
-    if not callable(reference):
-        raise ValueError(f"reference must be callable t -> (v_r, omega_r, v_r', omega_r'), "
-                         f"got {reference!r}")
-    value = reference(t)
-    try:
-        return finite_vector("reference", value, 4)
-    except ValueError:
-        raise ValueError(f"reference must return 4 finite numbers (v_r, omega_r, v_r', omega_r'), "
-                         f"got {value!r} at t = {t}") from None
-
-
-#: The environment variable of the perturbation test (tests/test_perturbation.py): a relative size
-#: such as 1e-12 by which every integrator's initial state is moved, standing in for the last-bit
-#: differences between CPUs.  Unset (the default), initial states are used as given.
-PERTURBATION = "DDMR_PERTURB_INITIAL_STATE"
-
-
-def perturbed(name, values):
-    """values, moved by the relative size $DDMR_PERTURB_INITIAL_STATE when it is set.
-
-    Component k moves by ``size * max(abs(value), 1) * (-1)**k * (1 + k/10)``, in SI units, so
-    that zeros move too and no two components move alike.  Every integrator passes its initial
-    state through here, so that one environment variable perturbs every run of a notebook.
+    The form of an input that may differ between the runs of a batch (ddmr.batch); the values
+    themselves are checked by the caller (real()).
 
     Parameters
     ----------
     name : str
-        What the values are (an initial state), for the message.
-    values : tuple or list
-        The initial state: numbers, or arrays of them.
+        What the value is, for the message.
+    value : numbers.Real or array_like
+        A number (not a bool), or a 1-D sequence of them, not empty.
 
     Returns
     -------
-    tuple or list
-        values unchanged when the variable is unset or blank; else the moved values (a tuple of
-        floats for a tuple, a list of arrays for a list).
+    float or numpy.ndarray
+        value as a float, or as a 1-D float array of two or more entries.
 
     Raises
     ------
     ValueError
-        If the variable is set to anything but a relative size in (0, 1e-6].
+        Naming `name`, if value is a bool, not numbers, not 1-D, or empty.
 
     Examples
     --------
-    >>> from unittest import mock
-    >>> with mock.patch.dict(os.environ, {PERTURBATION: "1e-12"}):
-    ...     moved = perturbed("pose0", (0.0, 0.5))
-    >>> [f"{new - old:.2g}" for new, old in zip(moved, (0.0, 0.5))]
-    ['1e-12', '-1.1e-12']
+    >>> column("m_a", 10), column("m_a", [10.0]), column("m_a", [10, 20])
+    (10.0, 10.0, array([10., 20.]))
+    >>> column("m_a", [[10.0, 20.0]])
+    Traceback (most recent call last):
+    ...
+    ValueError: m_a must be a number or a 1-D array over runs, got shape (1, 2)
     """
-    size = os.environ.get(PERTURBATION, "").strip()
-    if not size:
-        return values
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return float(value)
+    items = np.asarray(value, dtype=object).ravel()
+    if not all(isinstance(i, numbers.Real) and not isinstance(i, bool) for i in items):
+        raise ValueError(f"{name} must be a number or a 1-D array of numbers, got {value!r}")
     try:
-        size = float(size)
-    except ValueError:
-        size = math.nan
-    if not 0 < size <= 1e-6:
-        raise ValueError(f"{PERTURBATION} must be a relative size in (0, 1e-6], such as 1e-12, "
-                         f"got {os.environ[PERTURBATION]!r} (perturbing {name})")
-    moved = [np.asarray(v, dtype=float) + size * np.maximum(np.abs(v), 1.0) * (-1) ** k * (1 + k / 10)
-             for k, v in enumerate(values)]
-    return tuple(float(v) for v in moved) if isinstance(values, tuple) else moved
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{name} must be a number or a 1-D array of numbers, got {value!r}") from None
+    if array.ndim == 0:
+        return float(array)
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be a number or a 1-D array over runs, got shape {array.shape}")
+    if array.size == 0:
+        raise ValueError(f"{name} is empty: a batch needs at least one run")
+    return float(array[0]) if array.size == 1 else array

@@ -27,7 +27,6 @@ world frame here before its vertical component is taken as omega.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 
 import numpy as np
@@ -41,15 +40,14 @@ except ImportError as error:  # the one ddmr module with an optional dependency
 
 from . import checks, numeric
 from .coulomb import coulomb_forces
-from .mjcf import (GRAVITY, WHEELS, ContactSettings, build_mjcf, roll_pitch_inertia,
-                   tip_acceleration, traction_limit, wheel_loads)
-from .plotting import write_text
-from .simulation import SIGNAL_NAMES, STATE_NAMES, Simulation, SimulationError
+from .layout import (KINEMATIC, LAW_OUTPUTS, POSE, REFERENCE_POSE, SIGNAL_NAMES, STATE_NAMES,
+                     TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES, SimulationError, arguments,
+                     check_reference, perturbed)
+from .mjcf import WHEELS, ContactSettings, build_mjcf
+from .scenario import Start
+from .simulation import Simulation
 
-__all__ = ["GRAVITY", "ContactSettings", "roll_pitch_inertia", "traction_limit", "wheel_loads",
-           "tip_acceleration", "build_mjcf", "build_model", "WHEELS", "coulomb_forces", "Robot",
-           "SLIP_SPEED", "ContactRun", "open_loop", "closed_loop_run", "extrapolated",
-           "stable_decimals", "write_numbers"]
+__all__ = ["build_model", "Robot", "SLIP_SPEED", "ContactRun", "open_loop", "closed_loop_run"]
 
 
 def _cross(a, b):
@@ -117,13 +115,14 @@ class _CoulombFriction:
 class Robot:
     """A MuJoCo model of the robot and its data, read and driven in ddmr's terms.
 
-    Placed at pose0 = (x, y, phi) of C, it first stands for settings.settle seconds with zero
-    torque (the contacts take up its weight), is put back at (x, y) and given velocity0 =
-    (v, omega), with the wheel rates of ddmr's kinematics (rolling), and the clock starts at 0.
+    Placed at start.pose = (x, y, phi) of C (a ddmr.scenario.Start; its reference pose plays no
+    part), it first stands for settings.settle seconds with zero torque (the contacts take up its
+    weight), is put back at (x, y) and given start.velocity = (v, omega), with the wheel rates of
+    ddmr's kinematics (rolling), and the clock starts at 0.  Both pass through
+    ddmr.layout.perturbed, as every integrator's start.
     """
 
-    def __init__(self, params, settings=ContactSettings(), pose0=(0.0, 0.0, 0.0),
-                 velocity0=(0.0, 0.0)):
+    def __init__(self, params, settings=ContactSettings(), start=Start()):
         self.params, self.settings = params, settings
         self.model = build_model(params, settings)
         self.data = mujoco.MjData(self.model)
@@ -132,16 +131,18 @@ class Robot:
         self._qpos = [int(m.joint(f"theta_{w}").qposadr[0]) for w in WHEELS]
         self._geom = [int(m.geom(f"wheel_{w}").id) for w in WHEELS]
         self._coulomb = None if settings.coulomb_speed is None else _CoulombFriction(self)
-        x, y, phi = checks.perturbed("pose0", tuple(pose0))
-        d.qpos[0:2] = x, y
+        checks.of_type("start", start, Start, "such as Start(pose=(0.5, -0.2, 3.0))")
+        at = {**dict(zip(POSE, perturbed(start.pose))), **dict(zip(VELOCITY, perturbed(start.velocity)))}
+        position, phi = (at["x"], at["y"]), at["phi"]
+        d.qpos[0:2] = position
         d.qpos[3:7] = math.cos(phi / 2), 0.0, 0.0, math.sin(phi / 2)
         self._advance(int(round(settings.settle / settings.timestep)))
-        d.qpos[0:2] = x, y  # the floor is the same everywhere: settling only sinks and tilts
-        v, omega = checks.perturbed("velocity0", tuple(velocity0))
+        d.qpos[0:2] = position  # the floor is the same everywhere: settling only sinks and tilts
         d.qvel[:] = 0.0
-        d.qvel[0:2] = v * math.cos(phi), v * math.sin(phi)
-        d.qvel[5] = omega  # body frame; the base is level to within the settling tilt
-        d.qvel[self._dof] = numeric.plant_rates(params)(phi, v, omega)[3:5]
+        d.qvel[0:2] = at["v"] * math.cos(phi), at["v"] * math.sin(phi)
+        d.qvel[5] = at["omega"]  # body frame; the base is level to within the settling tilt
+        rates = dict(zip(KINEMATIC, numeric.plant_rates(params)(phi, at["v"], at["omega"])))
+        d.qvel[self._dof] = [rates[name] for name in WHEEL_ANGLES]
         d.time = 0.0
         self._phi = phi
 
@@ -164,7 +165,8 @@ class Robot:
         return rot.reshape(3, 3)
 
     def state(self):
-        """(x, y, phi, v, omega) of C: the quantities of ddmr's reduced model.
+        """{name: value} over x, y, phi, v, omega of C (ddmr.layout's POSE and VELOCITY): the
+        quantities of ddmr's reduced model.
 
         phi is the heading of the base's forward axis, continued across +-pi from the last
         call; v the forward component of C's world velocity; omega the vertical component of
@@ -176,11 +178,11 @@ class Robot:
         self._phi = phi
         v = d.qvel[0] * math.cos(phi) + d.qvel[1] * math.sin(phi)
         omega = float(rot[2] @ d.qvel[3:6])
-        return float(d.qpos[0]), float(d.qpos[1]), phi, float(v), omega
+        return dict(zip(POSE + VELOCITY, (float(d.qpos[0]), float(d.qpos[1]), phi, float(v), omega)))
 
     def wheel_angles(self):
-        """(theta_R, theta_L): the wheel angles relative to the base (rad)."""
-        return tuple(float(self.data.qpos[i]) for i in self._qpos)
+        """{theta_R, theta_L}: the wheel angles relative to the base (rad)."""
+        return dict(zip(WHEEL_ANGLES, (float(self.data.qpos[i]) for i in self._qpos)))
 
     def wheel_speeds(self):
         """Per wheel (right, left): (ground speed, surface speed, lateral speed), m/s.
@@ -306,9 +308,10 @@ class ContactRun:
 
 def _check_sampled(like):
     if not isinstance(like, Simulation) or like.settings.get("kind") != "sampled" \
-            or like.settings.get("derivative") != "exact" or like.settings.get("plant_point") != "C":
-        raise ValueError("like must be a ddmr Simulation from simulate_sampled(derivative='exact') "
-                         f"with plant_point 'C', got {like!r}")
+            or like.settings.get("derivative") != "exact" or like.loop.plant_point != "C":
+        raise ValueError("like must be a ddmr Simulation from simulate_sampled with "
+                         "Sampling(derivative='exact') and plant_point 'C', got "
+                         f"{like!r}")
 
 
 def _samples(like, t_final):
@@ -322,18 +325,17 @@ def open_loop(like, settings=ContactSettings(), t_final=None):
 
     Each torque pair is held for one sample, as in `like`, whose states are therefore the
     reduced model's answer to the same torques.  Returns MuJoCo's states on like's grid (up to
-    t_final, default all), an array (n, 5): x, y, phi, v, omega of C.
+    t_final, default all): {name: array (n,)} over x, y, phi, v, omega of C.
     """
     _check_sampled(like)
-    st = like.settings
-    robot = Robot(like.params, settings, st["pose0"], st["velocity0"])
+    robot = Robot(like.params, settings, like.start)
     n = _samples(like, t_final)
     out = []
     for k in range(n):
         out.append(robot.state())
         if k < n - 1:
-            robot.step(like.tau_R[k], like.tau_L[k], st["step"])
-    return np.array(out)
+            robot.step(like.tau_R[k], like.tau_L[k], like.settings["step"])
+    return {name: np.array([state[name] for state in out]) for name in POSE + VELOCITY}
 
 
 def _read_only(column):
@@ -362,9 +364,9 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
         Clip each torque to +-torque_limit (N m), > 0; default: no clipping.
     t_final : float, optional
         Stop at the last sample of `like` at or before t_final (s); default: like's end.
-    start : tuple, optional
-        ``(pose0, velocity0)``: start the robot there instead of where `like` starts (a
-        perturbed start; the reference is unchanged).
+    start : ddmr.scenario.Start, optional
+        Start the robot at start.pose and start.velocity instead of where `like` starts (a
+        perturbed start); its reference pose must be like's (the reference is like's).
 
     Returns
     -------
@@ -387,7 +389,8 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     extensions/07 run it).  The first 0.5 s of the paper's scenario on the no-slip floor:
 
     >>> from ddmr.simulation import simulate_sampled
-    >>> like = simulate_sampled(step=1e-3, derivative="exact", t_final=0.5)  # doctest: +SKIP
+    >>> from ddmr.simulation import Sampling
+    >>> like = simulate_sampled(t_final=0.5, sampling=Sampling(derivative="exact"))  # doctest: +SKIP
     >>> run = closed_loop_run(like)  # doctest: +SKIP
     >>> len(run.sim.t), run.slip_duration()  # doctest: +SKIP
     (501, 0.0)
@@ -396,64 +399,40 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     if torque_limit is not None:
         torque_limit = checks.real("torque_limit", torque_limit)
     n = _samples(like, t_final)
-    st = like.settings
-    pose0, velocity0 = (st["pose0"], st["velocity0"]) if start is None else start
-    pose0 = checks.finite_vector("start pose0", pose0, 3)
-    velocity0 = checks.finite_vector("start velocity0", velocity0, 2)
-    control = numeric.controller(like.params, st["law"], st["error_pose"])
-    robot = Robot(like.params, settings, pose0, velocity0)
-    rows, extra = [], []
+    start = like.start if start is None else checks.of_type(
+        "start", start, Start, "such as dataclasses.replace(like.start, pose=(0.01, 0.0, 0.0))")
+    if start.reference_pose != like.start.reference_pose:
+        raise ValueError(f"start.reference_pose must be like's, {like.start.reference_pose}: the "
+                         f"MuJoCo run follows like's reference, got {start.reference_pose}")
+    control = numeric.controller(like.params, like.loop)
+    robot = Robot(like.params, settings, start)
+    wheel_pairs = ("tau_command", "ground_speed", "surface_speed", "lateral_speed", "normal_load",
+                   "friction_force")
+    columns = {name: [] for name in STATE_NAMES + SIGNAL_NAMES + wheel_pairs + ("tilt",)}
     for k in range(n):
-        x, y, phi, v, omega = robot.state()
-        pose_r = (like.x_r[k], like.y_r[k], like.phi_r[k])
-        ref = like.reference(like.t[k])
-        u1, u2, x_e, y_e, phi_e, e4, e5, *command = control(x, y, phi, v, omega, *pose_r, *ref)
+        state = {**robot.state(), **robot.wheel_angles(),
+                 **{name: getattr(like, name)[k] for name in REFERENCE_POSE}}
+        values = check_reference(like.reference, like.t[k])
+        out = dict(zip(LAW_OUTPUTS + TORQUE_OUTPUTS, control(*arguments(
+            [state[name] for name in STATE_NAMES], values))))
+        command = tuple(out[name] for name in TORQUE_OUTPUTS)   # (right, left), as every pair
         tau = command if torque_limit is None else \
             tuple(min(max(c, -torque_limit), torque_limit) for c in command)
-        speeds, forces = robot.wheel_speeds(), robot.wheel_forces()
-        rows.append((x, y, phi, v, omega, *robot.wheel_angles(), *pose_r,
-                     u1, u2, *tau, x_e, y_e, phi_e, e4, e5, ref[0], ref[1]))
-        extra.append((*command, *[s[i] for i in range(3) for s in speeds],
-                      *[f[i] for i in range(2) for f in forces], robot.tilt()))
+        ground, surface, lateral = zip(*robot.wheel_speeds())
+        load, friction = zip(*robot.wheel_forces())
+        row = {**state, **out, **dict(zip(("tau_R", "tau_L"), tau)), "v_r": values.v_r,
+               "omega_r": values.omega_r, "tau_command": command, "ground_speed": ground,
+               "surface_speed": surface, "lateral_speed": lateral, "normal_load": load,
+               "friction_force": friction, "tilt": robot.tilt()}
+        for name, column in columns.items():
+            column.append(row[name])
         if k < n - 1:
-            robot.step(*tau, st["step"])
-    rows, extra = np.array(rows), np.array(extra)
-    arrays = {name: _read_only(col) for name, col in zip(STATE_NAMES + SIGNAL_NAMES, rows.T)}
+            robot.step(*tau, like.settings["step"])
+    arrays = {name: _read_only(columns[name]) for name in STATE_NAMES + SIGNAL_NAMES}
     sim = Simulation(t=_read_only(like.t[:n]), params=like.params, reference=like.reference,
-                     settings=dict(st, kind="mujoco", t_final=float(like.t[n - 1]),
+                     start=start, loop=like.loop,
+                     settings=dict(like.settings, kind="mujoco", t_final=float(like.t[n - 1]),
                                    contact=dataclasses.asdict(settings), torque_limit=torque_limit),
                      **arrays)
-    pairs = [_read_only(extra[:, i:i + 2]) for i in range(0, 12, 2)]
-    return ContactRun(sim, *pairs, tilt=_read_only(extra[:, 12]), friction=settings.friction)
-
-
-def extrapolated(values):
-    """First-order Richardson extrapolation of a quantity measured at resolutions h, h/2, h/4,
-    ...: 2 q(h/2) - q(h) for each consecutive pair (one fewer than values)."""
-    values = [float(v) for v in values]
-    if len(values) < 2:
-        raise ValueError(f"values must hold a quantity at two or more resolutions, got {values!r}")
-    return [2 * fine - coarse for coarse, fine in zip(values, values[1:])]
-
-
-def stable_decimals(values, spread=0.0, most=6):
-    """The most decimals (0 to most) at which every number within spread of the values (from
-    min(values) - spread to max(values) + spread) prints as the same text; None if not even 0
-    decimals do.  Printed so, an estimate among the values reads the same however it moves
-    within spread (on another machine, at another resolution)."""
-    low = min(values) - checks.real("spread", spread, strict=False)
-    high = max(values) + spread
-    for decimals in range(most, -1, -1):
-        if f"{low:.{decimals}f}" == f"{high:.{decimals}f}":
-            return decimals
-    return None
-
-
-def write_numbers(numbers, path):
-    """Write {key: {"value", "unit", "definition"}} as JSON (sorted keys, indent 2), atomically:
-    to a temporary file in the same folder, then renamed over `path`."""
-    for key, entry in numbers.items():
-        if not isinstance(entry, dict) or set(entry) != {"value", "unit", "definition"}:
-            raise ValueError(f"numbers[{key!r}] must be a dict with exactly value, unit and "
-                             f"definition, got {entry!r}")
-    return write_text(path, json.dumps(numbers, sort_keys=True, indent=2) + "\n")
+    return ContactRun(sim, **{name: _read_only(columns[name]) for name in wheel_pairs + ("tilt",)},
+                      friction=settings.friction)

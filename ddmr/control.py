@@ -16,17 +16,16 @@ import numpy as np
 import sympy as sp
 from sympy.physics.mechanics import dynamicsymbols
 
-from .symbols import d, k1, k2, k3, k4, omega, phi, u1, u2, v, x, y
+from . import kinematics as kin
+from .checks import choice
+from .symbols import d, k1, k2, k3, k4, omega, phi, t, u1, u2, v, x, y
 
-__all__ = ["t", "x_r", "y_r", "phi_r", "v_r", "omega_r", "x_e", "y_e", "phi_e", "v_r_dot",
-           "omega_r_dot", "e4", "e5", "ERROR_STATE", "KINEMATICS", "VARIANTS", "CONTROL_LAW_ARGS",
-           "CONTROL_LAW_OUTPUTS", "rotation", "error_pose", "error_dynamics", "time_derivative",
+__all__ = ["x_r", "y_r", "phi_r", "v_r", "omega_r", "x_e", "y_e", "phi_e", "v_r_dot",
+           "omega_r_dot", "e4", "e5", "ERROR_STATE", "KINEMATICS", "VARIANTS", "rotation",
+           "error_pose", "error_dynamics", "time_derivative",
            "virtual_control", "velocity_errors", "lyapunov_V1", "lyapunov_V2_errors", "lyapunov_V2",
            "acceleration_law", "closed_loop", "linearised_loop", "XE_DOT", "YE_DOT", "PHIE_DOT",
            "finite_difference_law", "wrap_angle"]
-
-#: Time: the symbol the dynamicsymbols below depend on, the very object ddmr.symbols.t is.
-t = dynamicsymbols._t
 
 #: The reference trajectory: pose (x_r, y_r, phi_r) and velocities (v_r, omega_r), with
 #: x_r' = v_r cos phi_r, y_r' = v_r sin phi_r, phi_r' = omega_r (Sec. IV.A).
@@ -50,17 +49,8 @@ KINEMATICS = {
     "C": (v * sp.cos(phi), v * sp.sin(phi), omega),
     "A": (v * sp.cos(phi) - d * omega * sp.sin(phi), v * sp.sin(phi) + d * omega * sp.cos(phi), omega),
 }
+#: The variants of (14) and (27): as derived, and as printed.
 VARIANTS = ("corrected", "printed")
-
-#: Argument and output names of the function that ddmr.numeric.control_law returns.
-CONTROL_LAW_ARGS = ("x", "y", "phi", "v", "omega", "x_r", "y_r", "phi_r", "v_r", "omega_r",
-                    "v_r_dot", "omega_r_dot")
-CONTROL_LAW_OUTPUTS = ("u1", "u2", "x_e", "y_e", "phi_e", "e4", "e5")
-
-
-def _check(name, value, allowed):
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
 
 
 def rotation(angle):
@@ -73,7 +63,7 @@ def rotation(angle):
 
 
 def _error_matrix(variant):
-    _check("variant", variant, VARIANTS)
+    choice("variant", variant, VARIANTS)
     matrix = sp.Matrix(rotation(phi).T)
     if variant == "printed":
         matrix[1, 0] = -matrix[1, 0]  # (14) prints +sin(phi_c) in row 2, column 1 (erratum E22)
@@ -118,12 +108,6 @@ def error_pose(variant="corrected"):
     return sp.ImmutableMatrix(_error_matrix(variant) * sp.Matrix([x_r - x, y_r - y, phi_r - phi]))
 
 
-def _eliminate_heading(expr):
-    """Cancel cos^2 phi + sin^2 phi = 1 in an expanded trigonometric polynomial."""
-    expr = sp.expand(sp.expand_trig(expr))
-    return sp.expand(expr.subs(sp.sin(phi) ** 2, 1 - sp.cos(phi) ** 2))
-
-
 @functools.lru_cache(maxsize=None)
 def error_dynamics(kinematics="C"):
     """q_e' (3x1), the paper's (15), in x_e, y_e, phi_e, v, omega, v_r, omega_r (and d for "A").
@@ -133,14 +117,16 @@ def error_dynamics(kinematics="C"):
     writes q_r - q = R(phi) q_e.  For "C" this is (15); for "A" the y_e' row gains -d omega
     (erratum E24).
     """
-    _check("kinematics", kinematics, tuple(KINEMATICS))
+    choice("kinematics", kinematics, tuple(KINEMATICS))
     xd, yd, phid = KINEMATICS[kinematics]
     rates = {x.diff(t): xd, y.diff(t): yd, phi.diff(t): phid,
              x_r.diff(t): v_r * sp.cos(phi_r), y_r.diff(t): v_r * sp.sin(phi_r), phi_r.diff(t): omega_r}
     back = {x_r: x + sp.cos(phi) * x_e - sp.sin(phi) * y_e,
             y_r: y + sp.sin(phi) * x_e + sp.cos(phi) * y_e,
             phi_r: phi + phi_e}
-    rows = [_eliminate_heading(row.xreplace(rates).xreplace(back)) for row in error_pose().diff(t)]
+    # sin(phi + phi_e) expanded, then sin^2 + cos^2 = 1 cancelled (ddmr.kinematics.tidy)
+    rows = [kin.tidy(sp.expand_trig(row.xreplace(rates).xreplace(back)))
+            for row in error_pose().diff(t)]
     leftover = {s for row in rows for s in (x, y, phi) if row.has(s)}
     if leftover:  # a guard: the error dynamics must not depend on the absolute pose
         raise RuntimeError(f"error dynamics still depend on {sorted(map(str, leftover))}")
@@ -272,7 +258,7 @@ def acceleration_law(variant="corrected"):
     >>> sp.expand(printed[0] - law[0] - difference) == 0, printed[1] == law[1]
     (True, True)
     """
-    _check("variant", variant, VARIANTS)
+    choice("variant", variant, VARIANTS)
     law1, law2 = _corrected_law()
     if variant == "printed":
         law1 = sp.expand(law1.subs(v_r_dot, v_r))  # v_r' occurs in u1 only in v_r' cos(phi_e)
@@ -329,7 +315,7 @@ def finite_difference_law(variant="corrected"):
     pose, which is what Sec. V's finite difference estimates (erratum E38).  Putting q_e' = (15)
     back gives (27) exactly (checked in the tests).
     """
-    _check("variant", variant, VARIANTS)
+    choice("variant", variant, VARIANTS)
     law = acceleration_law(variant)
     return tuple(sp.expand(u - time_derivative(nd) + _measured_derivative(nd))
                  for u, nd in zip(law, virtual_control()))

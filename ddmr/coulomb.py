@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .simulation import SimulationError
+from .layout import SimulationError
 
 __all__ = ["coulomb_forces"]
 
@@ -48,13 +48,13 @@ def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10)
     def evaluate(F):
         BF = times_B(F)
         w = [w0[i] + BF[i] for i in range(4)]
-        s = (math.sqrt(w[0] * w[0] + w[1] * w[1] + v2), math.sqrt(w[2] * w[2] + w[3] * w[3] + v2))
-        law = [-k[i] * w[i] / s[i // 2] for i in range(4)]
-        merit = 0.5 * sum(F[i] * BF[i] for i in range(4)) + k[0] * s[0] + k[2] * s[1]
-        return w, s, law, merit
+        norm = (math.sqrt(w[0] * w[0] + w[1] * w[1] + v2), math.sqrt(w[2] * w[2] + w[3] * w[3] + v2))
+        law = [-k[i] * w[i] / norm[i // 2] for i in range(4)]
+        merit = 0.5 * sum(F[i] * BF[i] for i in range(4)) + k[0] * norm[0] + k[2] * norm[1]
+        return w, norm, law, merit
 
     F = [float(v) for v in start]
-    w, s, law, merit = evaluate(F)
+    w, norm, law, merit = evaluate(F)
     for _ in range(50):
         r = [law[i] - F[i] for i in range(4)]
         if max(abs(v) for v in r) <= limit:
@@ -63,9 +63,9 @@ def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10)
         system = []
         for j in (0, 1):
             a, b = 2 * j, 2 * j + 1
-            c = k[a] / s[j]
-            haa, hbb, hab = c * (1 - w[a] * w[a] / s[j] ** 2), c * (1 - w[b] * w[b] / s[j] ** 2), \
-                -c * w[a] * w[b] / s[j] ** 2
+            c = k[a] / norm[j]
+            haa, hbb, hab = c * (1 - w[a] * w[a] / norm[j] ** 2), c * (1 - w[b] * w[b] / norm[j] ** 2), \
+                -c * w[a] * w[b] / norm[j] ** 2
             for row, (h1, h2) in ((a, (haa, hab)), (b, (hab, hbb))):
                 system.append([(row == col) + h1 * B[a][col] + h2 * B[b][col] for col in range(4)])
         step = _solve4(system, r)
@@ -73,11 +73,11 @@ def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10)
         t = 1.0
         while True:
             trial = [F[i] + t * step[i] for i in range(4)]
-            w_t, s_t, law_t, merit_t = evaluate(trial)
+            w_t, norm_t, law_t, merit_t = evaluate(trial)
             if merit_t <= merit + 1e-4 * t * min(slope, 0.0) + 1e-14 * abs(merit) or t < 1e-6:
                 break
             t *= 0.5
-        F, w, s, law, merit = trial, w_t, s_t, law_t, merit_t
+        F, w, norm, law, merit = trial, w_t, norm_t, law_t, merit_t
     raise SimulationError(f"the Coulomb friction of a step did not converge (residual "
                           f"{max(abs(law[i] - F[i]) for i in range(4)):.3g} N)")
 

@@ -11,7 +11,7 @@ import os
 import pathlib
 import tempfile
 
-__all__ = ["atomic_path"]
+__all__ = ["atomic_path", "write_text"]
 
 
 @contextlib.contextmanager
@@ -70,3 +70,31 @@ def _umask():
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def write_text(path, text: str) -> pathlib.Path:
+    """Write `text` to `path` atomically (atomic_path): an interrupt leaves either the old file or
+    the new one, never half of one.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file; its folder is created if missing.
+    text : str
+        What it will hold.
+
+    Returns
+    -------
+    pathlib.Path
+        path.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = write_text(pathlib.Path(tempfile.mkdtemp()) / "table.md", "| a |\\n")
+    >>> path.read_text(), sorted(p.name for p in path.parent.iterdir())
+    ('| a |\\n', ['table.md'])
+    """
+    with atomic_path(path) as tmp, open(tmp, "w") as handle:
+        handle.write(text)
+    return pathlib.Path(path)

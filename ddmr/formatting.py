@@ -7,7 +7,10 @@ from __future__ import annotations
 import math
 import numbers
 
-__all__ = ["ZERO_FLOOR", "TIE_TOLERANCE", "round_significant", "format_significant"]
+from .checks import real
+
+__all__ = ["ZERO_FLOOR", "TIE_TOLERANCE", "round_significant", "format_significant",
+           "stable_decimals"]
 
 
 #: Values smaller than this (in their unit) are reported as 0: they are at most a few hundred
@@ -101,3 +104,22 @@ def format_significant(value, digits=4):
     if isinstance(value, list):
         return ", ".join(format_significant(item, digits) for item in value)
     return "0" if value == 0 else f"{value:#.{_figures(value, digits)}g}".rstrip(".")
+
+
+def stable_decimals(values, spread=0.0, most=6):
+    """The most decimals (0 to most) at which every number within spread of the values (from
+    min(values) - spread to max(values) + spread) prints as the same text; None if not even 0
+    decimals do.  Printed so, an estimate among the values reads the same however it moves
+    within spread (on another machine, at another resolution).
+
+    Examples
+    --------
+    >>> stable_decimals([0.3871, 0.3874], 0.0003)   # 0.3868 to 0.3877: "0.39"
+    2
+    """
+    low = min(values) - real("spread", spread, strict=False)
+    high = max(values) + spread
+    for decimals in range(most, -1, -1):
+        if f"{low:.{decimals}f}" == f"{high:.{decimals}f}":
+            return decimals
+    return None

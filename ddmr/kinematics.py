@@ -15,6 +15,7 @@ import inspect
 
 import sympy as sp
 
+from .checks import choice
 from .symbols import L, R, d, omega, phi, t, theta_L, theta_R, v, x, y
 
 __all__ = ["POINTS", "trig_reduce", "tidy", "solve_linear", "cached_per_point", "q_vector",
@@ -65,11 +66,6 @@ def solve_linear(system, rhs):
     return _tidy_matrix(system.adjugate() * sp.Matrix(rhs) / det)
 
 
-def _check_point(point):
-    if not isinstance(point, str) or point not in POINTS:
-        raise ValueError(f"point must be 'A' or 'C', got {point!r}")
-
-
 def cached_per_point(*point_arguments):
     """functools.lru_cache that first checks the named arguments are "A" or "C".
 
@@ -87,7 +83,7 @@ def cached_per_point(*point_arguments):
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
             for name in names:
-                _check_point(bound.arguments[name])
+                choice(name, bound.arguments[name], POINTS)
             return cached(*bound.args)
 
         wrapper.cache_clear = cached.cache_clear

@@ -25,7 +25,7 @@ from __future__ import annotations
 import dataclasses
 
 from . import checks
-from .parameters import RobotParameters
+from .parameters import robot_parameters
 
 __all__ = ["GRAVITY", "ContactSettings", "roll_pitch_inertia", "traction_limit", "wheel_loads",
            "tip_acceleration", "build_mjcf", "WHEELS"]
@@ -102,7 +102,7 @@ def roll_pitch_inertia(params):
 def traction_limit(params, friction):
     """mu m g R / 2 (N m): the torque a wheel can pass to the floor if it carries half the
     robot's weight (extensions/03_actuator_limits.ipynb)."""
-    _check_params(params)
+    robot_parameters("params", params)
     return checks.real("friction", friction) * params.m * GRAVITY * params.R / 2
 
 
@@ -111,7 +111,7 @@ def wheel_loads(params, settings):
 
     Moments about the axle: the caster carries m_a g d / caster_ahead, the wheels the rest.
     """
-    _check_params(params)
+    robot_parameters("params", params)
     caster = params.m_a * GRAVITY * params.d / settings.caster_ahead
     return (params.m * GRAVITY - caster) / 2, caster
 
@@ -124,20 +124,14 @@ def tip_acceleration(params, height_A):
     needs v' <= m_a g d / (m_a h + 2 m_w R + 2 I_w / R), with h the height of A.  Beyond it the
     robot pitches back onto its wheels ("wheelie"), which the planar model cannot do.
     """
-    _check_params(params)
+    robot_parameters("params", params)
     h = checks.real("height_A", height_A, strict=False)
     return params.m_a * GRAVITY * params.d / (params.m_a * h + 2 * params.m_w * params.R
                                               + 2 * params.I_w / params.R)
 
 
-def _check_params(params):
-    if not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters, got {params!r}")
-
-
 def _check_settings(settings):
-    if not isinstance(settings, ContactSettings):
-        raise ValueError(f"settings must be a ContactSettings, got {settings!r}")
+    checks.of_type("settings", settings, ContactSettings, "such as ContactSettings(friction=0.5)")
 
 
 def _fmt(*values):
@@ -146,7 +140,7 @@ def _fmt(*values):
 
 def build_mjcf(params, settings=ContactSettings()):
     """The MJCF text of the robot on its floor (see the module docstring)."""
-    _check_params(params)
+    robot_parameters("params", params)
     _check_settings(settings)
     p, s = params, settings
     if s.caster_radius > p.R:

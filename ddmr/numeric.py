@@ -1,72 +1,56 @@
-"""The one numeric layer: ddmr's symbolic model and law turned into fast functions, once per
-configuration, with the robot's parameters and gains as arguments.
+"""The one numeric layer: ddmr's symbolic model and law as fast functions, once per configuration
+of the loop, with the robot's parameters and gains as arguments.
 
-A configuration is a law ("corrected" or "printed" (27), or "point_A"), an error pose
-("corrected" or "printed" (14)), the plant's tracked point ("C" or "A") and a backend ("math":
-scalar functions for a step-by-step integrator; "numpy": arrays over a grid or a batch).
-loop_functions() returns its LoopFunctions, the only generated code ddmr.simulation and
-ddmr.batch call; control_law, controller, numeric_model and plant_rates bind them to one robot.
-The expressions and their argument order are ddmr.loop_expressions'; the disk cache of the
-generated source is ddmr.source_cache's.
+A configuration is a ddmr.codegen.LoopConfig (a law, an error pose, the plant's tracked point)
+and a backend ("math": scalar functions for a step-by-step integrator; "numpy": arrays over a
+grid or a batch).  loop_functions() returns its LoopFunctions, the only generated code
+ddmr.simulation and ddmr.batch call, from the committed module ddmr/generated.py (or built in
+memory by ddmr.codegen when ddmr's sources are not the ones it was generated from);
+control_law, controller, numeric_model and plant_rates bind them to one robot.  function_of is
+the route from any other expression of ddmr's to numbers.
 """
 from __future__ import annotations
 
 import dataclasses
 import functools
-import inspect
 import math
 
 import numpy as np
 import sympy as sp
 
+from . import codegen
 from . import control as ctl
 from . import dynamics as dyn
 from . import kinematics as kin
-from .checks import choice
-from .loop_expressions import (ARGS, LAW, LAWS, RATE_OUTPUTS, RATES, STAGE, STAGE_OUTPUTS,
-                               TORQUE_OUTPUTS, TORQUES, Arguments,
-                               definition_names, definitions, dynamics_expressions,
-                               finite_difference_expressions, kinematic_expressions,
-                               law_expressions, reference_expressions, stage_arguments, to_plain,
-                               torque_expressions)
-from .parameters import RobotParameters
-from .source_cache import (CACHE_SWITCH, cache_dir, compile_sources, read_entry, source_key,
-                           trusted_folder, write_entry)
+from .checks import choice, real
+from .codegen import BACKENDS, LoopConfig, stage_arguments
+from .layout import LAW, STAGE
+from .parameters import robot_parameters
 from .symbols import GAINS, PARAMETERS, omega, phi, substitutions, t as time, tau_L, tau_R, v
 
-__all__ = ["LAWS", "BACKENDS", "ARGS", "RATE_OUTPUTS", "TORQUE_OUTPUTS", "STAGE_OUTPUTS", "STAGE",
-           "RATES", "LAW", "TORQUES", "Arguments", "law_expressions", "torque_expressions",
-           "kinematic_expressions", "dynamics_expressions", "reference_expressions",
-           "finite_difference_expressions", "LoopFunctions", "MAX_WHEEL_CONDITION", "CACHE_SWITCH",
-           "cache_dir", "source_key", "loop_functions",
-           "parameter_values", "control_law", "controller", "NumericModel", "numeric_model",
-           "plant_rates", "LINEARISED_ARGS", "linearised_loop_function", "error_state_function",
-           "function_of"]
-
-#: The backends: "math" (scalars, for a step-by-step integrator) or "numpy" (arrays).
-BACKENDS = ("math", "numpy")
+__all__ = ["LoopFunctions", "MAX_WHEEL_CONDITION", "loop_functions", "parameter_values",
+           "control_law", "controller", "NumericModel", "numeric_model", "plant_rates",
+           "linearised_loop_function", "error_state_function", "function_of"]
 
 @dataclasses.dataclass(frozen=True)
 class LoopFunctions:
     """The generated functions of one configuration, as loop_functions() returns them:
 
-    stage(*ARGS, *controller parameters and gains, *torque coefficients, *plant parameters)
-        -> STAGE_OUTPUTS: the plant's kinematic rates, the law (u1, u2, x_e, y_e, phi_e, e4, e5),
-           the torques (11) it commands
+    stage(*ARGUMENTS, *controller parameters and gains, *torque coefficients, *plant parameters)
+        -> STAGE_OUTPUTS (ddmr.layout): the plant's kinematic rates, the law (u1, u2, x_e, y_e,
+           phi_e, e4, e5), the torques (11) it commands
     torques(u1, u2, v, omega, *torque coefficients) -> (tau_R, tau_L)        (11)
     rates(phi, v, omega, *plant parameters) -> (x', y', phi', theta_R', theta_L')   q' = S nu
     nu_dot(v, omega, tau_R, tau_L, *dynamics coefficients) -> (v', omega')    (10)
     reference_rates(phi_r, v_r, omega_r) -> (x_r', y_r', phi_r')
     torque_coefficients(*parameters), dynamics_coefficients(*parameters)
     field (math backend, laws (27)): the closed loop of one robot with a perfect model, the rates
-        in ddmr.simulation's STATE_NAMES order: field(*stage arguments, *dynamics coefficients)
+        in ddmr.layout's STATE_NAMES order: field(*stage arguments, *dynamics coefficients)
     fd_law (math backend, laws (27)): (26) with measured error rates,
         fd_law(x_e, y_e, phi_e, x_e', y_e', phi_e', v, omega, v_r, omega_r, v_r', omega_r', *gains)
     """
 
-    law: str
-    error_pose: str
-    point: str
+    config: LoopConfig
     backend: str
     stage: object
     torques: object
@@ -85,9 +69,14 @@ class LoopFunctions:
         Parameters the model cannot be computed with in floating point are refused (ValueError
         naming them): coefficients of (10) or (11) that are not finite, or an inertia for turning
         and one for driving, seen at the wheels, more than MAX_WHEEL_CONDITION apart
-        (wheel_condition).  The controller's parameters are checked through the plant's model."""
+        (wheel_condition).  The controller's parameters are checked through the plant's model, and
+        for the point-A law its d must be > 0 (J is singular at d = 0)."""
         same = plant is None or plant is controller
         plant = controller if plant is None else plant
+        if self.config.law == "point_A":
+            whose = "the parameters' d" if same else "the controller's d"
+            real(f"{whose} (the point-A law needs d > 0: J is singular at d = 0)",
+                 _scalar(np.asarray(_value(controller, "d"), dtype=float)))
         c_values = [_value(controller, s.name) for s in PARAMETERS]
         gains = [_value(controller, s.name) for s in GAINS]
         p_values = [_value(plant, s.name) for s in PARAMETERS]
@@ -100,8 +89,8 @@ class LoopFunctions:
             c_nu = self._coefficients(self.dynamics_coefficients, c_values, "the reduced model (10)",
                                       "the controller's parameters")
             self._check_condition(c_values, c_nu, "the controller's parameters")
-        return Arguments(stage=stage_arguments(c_values, gains, tau, p_values), nu=tuple(nu),
-                         torque=tuple(tau), plant=tuple(p_values))
+        return codegen.Arguments(stage=stage_arguments(c_values, gains, tau, p_values), nu=tuple(nu),
+                                 torque=tuple(tau), plant=tuple(p_values))
 
     @staticmethod
     def _coefficients(function, values, what, whose):
@@ -173,30 +162,18 @@ def _scalar(value):
 
 
 
-def _generate(law, error_pose, point, backend):
-    """{name: generated source}: the symbolic build, then lambdify (cse=True) of each function."""
-    sources = {}
-    for name, (args, exprs) in definitions(law, error_pose, point, backend).items():
-        function = sp.lambdify(args, tuple(exprs), modules=backend, cse=True)
-        sources[name] = inspect.getsource(function)
-    return sources
-
-
 @functools.lru_cache(maxsize=None)
-def loop_functions(law="corrected", error_pose="corrected", point="C", backend="numpy"):
+def loop_functions(loop=LoopConfig(), backend="numpy"):
     """The generated functions of one configuration of the closed loop.
 
-    Read from the disk cache (ddmr.source_cache) if it holds this code's version of them, else
-    built from the symbolic model and law (and cached).  Built once per process and argument set.
+    From the committed module ddmr/generated.py while ddmr's sources are the ones it was
+    generated from, else built in memory from the same source (ddmr.codegen.functions).  Once
+    per process and argument set.
 
     Parameters
     ----------
-    law : {"corrected", "printed", "point_A"}, optional
-        (27) as derived or as printed (erratum E33), or ddmr.point_a_control's law.
-    error_pose : {"corrected", "printed"}, optional
-        (14) as derived or as printed (erratum E22); "corrected" for law "point_A".
-    point : {"C", "A"}, optional
-        The point the plant's (x, y) is.
+    loop : ddmr.codegen.LoopConfig, optional
+        The law, the error pose and the plant's tracked point (the main scenario's by default).
     backend : {"numpy", "math"}, optional
         Functions of arrays (a grid, a batch) or of scalars (a step-by-step integrator).
 
@@ -207,42 +184,32 @@ def loop_functions(law="corrected", error_pose="corrected", point="C", backend="
 
     Raises
     ------
+    TypeError
+        If loop is not a LoopConfig.
     ValueError
-        Naming a bad argument.
+        If backend is not one of BACKENDS.
 
     Examples
     --------
     >>> from ddmr import TABLE_I
+    >>> from ddmr.layout import LAW_OUTPUTS
     >>> functions = loop_functions(backend="math")
     >>> arguments = functions.arguments(TABLE_I)
     >>> state = (0, 0, 0, 0, 0, 0.1, 0, 0, 0.5, 0, 0, 0)
     >>> out = functions.stage(*state, *arguments.stage)
-    >>> dict(zip(STAGE_OUTPUTS[LAW][:3], (round(value, 4) for value in out[LAW])))
+    >>> dict(zip(LAW_OUTPUTS[:3], (round(value, 4) for value in out[LAW])))
     {'u1': 12.6, 'u2': 0.0, 'x_e': 0.1}
     """
-    choice("law", law, LAWS)
-    choice("error_pose", error_pose, ctl.VARIANTS)
-    choice("plant_point", point, kin.POINTS)
+    loop = _loop_config(loop)
     choice("backend", backend, BACKENDS)
-    if law == "point_A" and error_pose != "corrected":
-        raise ValueError(f"error_pose must be 'corrected' for law 'point_A', got {error_pose!r}")
-    folder, key = cache_dir(), source_key()
-    folder = None if folder is None else trusted_folder(folder)
-    names = list(definition_names(law, backend))
-    path = None if folder is None else folder / f"{law}-{error_pose}-{point}-{backend}.json"
-    sources = None if path is None else read_entry(path, key, names)
-    functions = None
-    if sources is not None:
-        try:
-            functions = compile_sources(sources, backend)
-        except Exception:   # a damaged entry: rebuilt below, never used
-            functions = None
-    if functions is None:
-        sources = _generate(law, error_pose, point, backend)
-        functions = compile_sources(sources, backend)
-        if path is not None:
-            write_entry(path, key, sources)
-    return LoopFunctions(law=law, error_pose=error_pose, point=point, backend=backend, **functions)
+    return LoopFunctions(config=loop, backend=backend, **codegen.functions(loop, backend))
+
+
+def _loop_config(loop):
+    if not isinstance(loop, LoopConfig):
+        raise TypeError(f"loop must be a LoopConfig (ddmr.codegen), such as "
+                        f"LoopConfig(law='printed'), got {loop!r}")
+    return loop
 
 
 def parameter_values(params):
@@ -250,28 +217,24 @@ def parameter_values(params):
     return tuple(_value(params, s.name) for s in PARAMETERS)
 
 
-def _bound_stage(params, law, error_pose, backend):
-    """(stage, its arguments after ARGS) for one robot: the plant tracks C."""
-    if not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters, got {params!r}")
-    if law == "point_A" and not params.d > 0:
-        raise ValueError(f"params.d must be > 0 for the point-A law (J is singular at d = 0), "
-                         f"got {params.d!r}")
-    functions = loop_functions(law, error_pose, "C", backend)
+def _bound_stage(params, loop, backend):
+    """(stage, its arguments after ARGUMENTS) for one robot: the plant tracks C."""
+    robot_parameters("params", params)
+    loop = _loop_config(loop)
+    functions = loop_functions(LoopConfig(loop.law, loop.error_pose, "C"), backend)
     return functions.stage, functions.arguments(params).stage
 
 
-def control_law(params, law="corrected", error_pose="corrected", backend="math"):
+def control_law(params, loop=LoopConfig(), backend="math"):
     """The law (14), (20), (27) (or the point-A law) as a fast function for a robot.
 
     Parameters
     ----------
     params : RobotParameters
         The gains k1..k4 (and d, for law "point_A", which needs d > 0).
-    law : {"corrected", "printed", "point_A"}, optional
-        (27) as derived or as printed (erratum E33), or ddmr.point_a_control's law.
-    error_pose : {"corrected", "printed"}, optional
-        (14) as derived or as printed (erratum E22); "corrected" for law "point_A".
+    loop : ddmr.codegen.LoopConfig, optional
+        Its law and error pose (the plant's point plays no part: the law is the same whatever
+        point the plant tracks).
     backend : {"math", "numpy"}, optional
         Scalars (fast, for a step-by-step integrator) or arrays.
 
@@ -279,12 +242,14 @@ def control_law(params, law="corrected", error_pose="corrected", backend="math")
     -------
     callable
         f(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r', omega_r') -> (u1, u2, x_e,
-        y_e, phi_e, e4, e5) (ddmr.control.CONTROL_LAW_OUTPUTS; phi_e not wrapped), (x, y) the
-        tracked point (C for the laws (27), A for "point_A"): the generated stage function of
-        loop_functions, the function the simulations use.  Built once per argument set.
+        y_e, phi_e, e4, e5) (ddmr.layout: ARGUMENTS and LAW_OUTPUTS; phi_e not wrapped), (x, y)
+        the tracked point (C for the laws (27), A for "point_A"): the generated stage function
+        of loop_functions, the function the simulations use.  Built once per argument set.
 
     Raises
     ------
+    TypeError
+        If params is not a RobotParameters or loop not a LoopConfig.
     ValueError
         Naming a bad argument.
 
@@ -296,7 +261,7 @@ def control_law(params, law="corrected", error_pose="corrected", backend="math")
     [12.6, 0.0]
     """
     choice("backend", backend, BACKENDS)
-    stage, arguments = _bound_stage(params, law, error_pose, backend)
+    stage, arguments = _bound_stage(params, loop, backend)
     return _control_law(stage, arguments)
 
 
@@ -307,11 +272,11 @@ def _control_law(stage, arguments):
     return control
 
 
-def controller(params, law="corrected", error_pose="corrected"):
-    """The controller alone, scalar: f(*ARGS) -> (u1, u2, x_e, y_e, phi_e, e4, e5, tau_R, tau_L),
-    the law and the torques (11) it commands for a robot with `params` (phi_e modulo 2 pi)."""
-    stage, arguments = _bound_stage(params, law, error_pose, "math")
-
+def controller(params, loop=LoopConfig()):
+    """The controller alone, scalar: f(*ARGUMENTS) -> (u1, u2, x_e, y_e, phi_e, e4, e5, tau_R,
+    tau_L), the law and the torques (11) it commands for a robot with `params` (phi_e modulo
+    2 pi); loop as for control_law."""
+    stage, arguments = _bound_stage(params, loop, "math")
     wrapped = STAGE["phi_e"] - LAW.start
 
     def control(*state):
@@ -377,8 +342,7 @@ def numeric_model(params, backend="math", point="A"):
     >>> [round(value, 4) for value in torques]
     [0.1775, 0.1775]
     """
-    if not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters, got {params!r}")
+    robot_parameters("params", params)
     choice("backend", backend, BACKENDS)
     choice("point", point, kin.POINTS)
     return _numeric_model(params, backend, point)
@@ -386,7 +350,7 @@ def numeric_model(params, backend="math", point="A"):
 
 @functools.lru_cache(maxsize=None)
 def _numeric_model(params, backend, point):
-    functions = loop_functions("corrected", "corrected", point, backend)
+    functions = loop_functions(LoopConfig(plant_point=point), backend)
     values = parameter_values(params)
     tau, nu = functions.torque_coefficients(*values), functions.dynamics_coefficients(*values)
     return NumericModel(
@@ -444,8 +408,8 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
     ValueError: expr must depend on x(t), y(t), phi(t) and the parameters only, got L (pass...
     """
     choice("backend", backend, BACKENDS)
-    if params is not None and not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters or None, got {params!r}")
+    if params is not None:
+        robot_parameters("params", params)
     args = [sp.sympify(a) for a in args]
     plain = {a: sp.Dummy(str(a.func) if isinstance(a, sp.core.function.AppliedUndef) else str(a))
              for a in args}
@@ -465,27 +429,19 @@ def function_of(args, expr, params=None, backend="numpy", cse=False):
 
 def plant_rates(params, point="C"):
     """q' = S(q) nu of the plant, scalar: f(phi, v, omega) -> (x', y', phi', theta_R', theta_L')."""
-    functions = loop_functions("corrected", "corrected", point, "math")
+    functions = loop_functions(LoopConfig(plant_point=point), "math")
     values = parameter_values(params)
     return lambda phi_, v_, omega_: functions.rates(phi_, v_, omega_, *values)
 
 
 # --- the closed loop in the error coordinates (derivations/07, ddmr.stability) ----------------
 
-#: The arguments of linearised_loop_function(): the reference's velocities, then the gains.
-LINEARISED_ARGS = (ARGS[8], ARGS[9], *GAINS)
-
-
 @functools.lru_cache(maxsize=None)
 def linearised_loop_function():
     """A(v_r, omega_r, k1, k2, k3, k4) -> 5x5 array: ddmr.control.linearised_loop(), the closed
-    loop linearised at eps = 0, generated by lambdify (numpy).  Built in memory on first use: the
-    symbolic law it comes from takes seconds, once per process."""
-    A = to_plain(ctl.linearised_loop())
-    leftover = A.free_symbols - set(LINEARISED_ARGS)
-    if leftover:  # a guard: the linearised loop must not need v_r', omega_r' or the state
-        raise RuntimeError(f"the linearised loop depends on {sorted(map(str, leftover))}")
-    return sp.lambdify(LINEARISED_ARGS, A, modules="numpy")
+    loop linearised at eps = 0 (arguments: ddmr.codegen.LINEARISED_ARGS), generated with the
+    loop's functions (numpy)."""
+    return codegen.functions(LoopConfig(), "numpy", roles=["linearised_loop"])["linearised_loop"]
 
 
 def error_state_function(expr):

@@ -9,9 +9,9 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from .checks import real
+from .checks import of_type, real
 
-__all__ = ["RobotParameters", "TABLE_I"]
+__all__ = ["RobotParameters", "TABLE_I", "robot_parameters"]
 
 # Fields that must be finite and > 0 (d is the one length allowed to be 0).
 _POSITIVE = ("m_a", "m_w", "I_a", "I_m", "I_w", "L", "R", "k1", "k2", "k3", "k4")
@@ -186,3 +186,37 @@ TABLE_I = RobotParameters(
 The paper's derived entries, m (11 kg) and I (0.4136 kg m^2), are RobotParameters.m and .I,
 computed from these; its doctests show them.
 """
+
+
+def robot_parameters(name, value):
+    """value, if it is a RobotParameters: the one check of a robot argument in ddmr.
+
+    Parameters
+    ----------
+    name : str
+        The argument, for the message.
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    RobotParameters
+        value, unchanged.
+
+    Raises
+    ------
+    TypeError
+        Naming `name` and the value, if value is of another type (as NumPy and SciPy raise for
+        an argument of the wrong type).
+
+    Examples
+    --------
+    >>> robot_parameters("params", TABLE_I) is TABLE_I
+    True
+    >>> robot_parameters("params", {"k1": 5})
+    Traceback (most recent call last):
+    ...
+    TypeError: params must be a RobotParameters (such as ddmr.TABLE_I, or dataclasses.replace(ddmr.TABLE_I, k1=...)), got {'k1': 5}
+    """
+    return of_type(name, value, RobotParameters,
+                   "such as ddmr.TABLE_I, or dataclasses.replace(ddmr.TABLE_I, k1=...)")

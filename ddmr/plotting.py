@@ -1,4 +1,5 @@
-"""One figure style and one way to save figures, byte-identical on every run."""
+"""One figure style and one way to save figures, byte-identical on every run, into the folder
+figures_dir() names.  (Text files are written by ddmr.files.write_text.)"""
 from __future__ import annotations
 
 import math
@@ -10,56 +11,22 @@ import matplotlib.pyplot as plt
 
 from .files import atomic_path
 
-__all__ = ["OUTPUT_VARIABLE", "checkout_figures_dir", "figures_dir", "OKABE_ITO", "STYLE",
-           "REFERENCE", "ACTUAL", "SECOND", "apply_style", "save_figure", "POSITION_DECIMALS",
-           "LIMIT_DIGITS", "write_text", "close"]
+__all__ = ["OUTPUT_VARIABLE", "figures_dir", "OKABE_ITO", "STYLE", "REFERENCE", "ACTUAL",
+           "SECOND", "apply_style", "save_figure", "POSITION_DECIMALS", "LIMIT_DIGITS", "close"]
 
-#: The environment variable that sends every file the notebooks write to another folder: the
-#: test suite sets it, so that `make test` never writes into the working tree.
+#: The environment variable that sends every file the notebooks write to a folder of the user's
+#: choosing (make reproduce's runner and the test run set it; see figures_dir).
 OUTPUT_VARIABLE = "DDMR_FIGURES_DIR"
 
 
-def _is_checkout(folder):
-    """A checkout of this repository: its errata file and its figures/ folder side by side."""
-    return (folder / "paper_errata.md").is_file() and (folder / "figures").is_dir()
-
-
-def checkout_figures_dir(cwd=None) -> pathlib.Path:
-    """The figures/ folder of the checkout that contains the working directory: where the
-    published figures and tables are read from.
-
-    Parameters
-    ----------
-    cwd : str or pathlib.Path, optional
-        The folder to start from; default the working directory.
-
-    Returns
-    -------
-    pathlib.Path
-        The figures/ folder of the nearest folder, cwd or above it, that holds both
-        paper_errata.md and figures/.
-
-    Raises
-    ------
-    RuntimeError
-        If cwd is not inside such a checkout.
-    """
-    here = pathlib.Path(cwd or os.getcwd()).resolve()
-    for folder in (here, *here.parents):
-        if _is_checkout(folder):
-            return folder / "figures"
-    raise RuntimeError(f"{here} is not inside a checkout of the repository (a folder with "
-                       f"paper_errata.md and figures/), so there are no published figures to read")
-
-
 def figures_dir(cwd=None) -> pathlib.Path:
-    """Where the notebooks write their figures, tables and JSON files.
+    """Where the notebooks write their figures, tables and JSON files: $DDMR_FIGURES_DIR when it
+    is set (``~`` expanded; relative to the working directory), else a figures/ folder in the
+    working directory.
 
-    - $DDMR_FIGURES_DIR when it is set (``~`` expanded; relative to the working directory);
-    - else the figures/ folder of the checkout that contains the working directory (a notebook
-      runs in its own folder, so a notebook of the checkout writes to the checkout's figures/);
-    - else a figures/ folder next to the working directory: a copy of a notebook run elsewhere
-      writes next to itself and never into a checkout, wherever ddmr is installed from.
+    ddmr looks for no checkout: whoever runs the notebooks of one says where its figures/ is
+    (tools/run_notebooks.py, behind `make reproduce`, and the test run set the variable); a
+    notebook run by hand writes beside itself.
 
     Parameters
     ----------
@@ -75,27 +42,19 @@ def figures_dir(cwd=None) -> pathlib.Path:
     --------
     >>> import os, tempfile
     >>> from unittest import mock
-    >>> here = tempfile.mkdtemp()
+    >>> here = pathlib.Path(tempfile.mkdtemp()).resolve()
     >>> with mock.patch.dict(os.environ, {OUTPUT_VARIABLE: "out"}):
-    ...     figures_dir(here).relative_to(pathlib.Path(here).resolve()).as_posix()
+    ...     figures_dir(here).relative_to(here).as_posix()
     'out'
+    >>> with mock.patch.dict(os.environ, {OUTPUT_VARIABLE: ""}):
+    ...     figures_dir(here).relative_to(here).as_posix()
+    'figures'
     """
     here = pathlib.Path(cwd or os.getcwd()).resolve()
     chosen = os.environ.get(OUTPUT_VARIABLE, "")
     if chosen.strip():
         return (here / pathlib.Path(chosen).expanduser()).resolve()
-    try:
-        return checkout_figures_dir(here)
-    except RuntimeError:
-        return here / "figures"
-
-
-def __getattr__(name):
-    # FIGURES_DIR is looked up when it is used, so that $DDMR_FIGURES_DIR and the working directory
-    # of the moment decide it
-    if name == "FIGURES_DIR":
-        return figures_dir()
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return here / "figures"
 
 
 #: The Okabe-Ito palette (Okabe and Ito, "Color Universal Design", 2008): eight colours that stay
@@ -220,34 +179,6 @@ def _round_limits(limits):
         return low, high
     decimals = LIMIT_DIGITS - 1 - math.floor(math.log10(span))
     return round(low, decimals), round(high, decimals)
-
-
-def write_text(path, text: str) -> pathlib.Path:
-    """Write `text` to `path` atomically (ddmr.files.atomic_path): an interrupt leaves either the
-    old file or the new one, never half of one.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The file; its folder is created if missing.
-    text : str
-        What it will hold.
-
-    Returns
-    -------
-    pathlib.Path
-        path.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> path = write_text(pathlib.Path(tempfile.mkdtemp()) / "table.md", "| a |\\n")
-    >>> path.read_text(), sorted(p.name for p in path.parent.iterdir())
-    ('| a |\\n', ['table.md'])
-    """
-    with atomic_path(path) as tmp, open(tmp, "w") as handle:
-        handle.write(text)
-    return pathlib.Path(path)
 
 
 def close(fig) -> None:

@@ -18,14 +18,11 @@ import sympy as sp
 
 from . import control as ctl
 from . import kinematics as kin
-from .symbols import k1, k3, k4, omega, phi, v, x, y
+from .symbols import k1, k3, k4, omega, phi, t, v, x, y
 
-__all__ = ["t", "psi", "jacobian", "reference_position", "reference_velocity", "position_error",
-           "virtual_control", "reduce_heading", "velocity_errors", "lyapunov", "rates",
-           "time_derivative", "acceleration_law", "zero_dynamics", "symbolic_outputs"]
-
-#: The time inside the dynamicsymbols.
-t = kin.t
+__all__ = ["psi", "jacobian", "reference_position", "reference_velocity", "position_error",
+           "virtual_control", "velocity_errors", "lyapunov", "rates", "time_derivative",
+           "acceleration_law", "zero_dynamics", "symbolic_outputs"]
 
 #: The heading offset psi = phi_r - phi, the variable of the internal dynamics.
 psi = sp.symbols("psi")
@@ -69,20 +66,6 @@ def virtual_control():
     return sp.ImmutableMatrix((J.adjugate() * target / det).applyfunc(sp.expand))
 
 
-_S, _C = sp.symbols("S C")
-
-
-def reduce_heading(expr):
-    """expr with sin(phi)^2 = 1 - cos(phi)^2 applied until sin(phi) appears at most linearly.
-
-    The remainder of expr, as a polynomial in sin(phi), on division by sin^2 + cos^2 - 1: a
-    canonical form for polynomials in sin(phi) and cos(phi) (zero exactly when expr is zero).
-    """
-    plain = sp.expand(sp.sympify(expr).xreplace({sp.sin(phi): _S, sp.cos(phi): _C}))
-    remainder = sp.rem(plain, _S**2 + _C**2 - 1, _S)
-    return sp.expand(remainder).xreplace({_S: sp.sin(phi), _C: sp.cos(phi)})
-
-
 def velocity_errors():
     """e = [e4, e5]^T = nu_d - nu (2x1)."""
     return sp.ImmutableMatrix(virtual_control() - kin.nu_vector())
@@ -101,11 +84,10 @@ def rates():
     reference; v', omega' written u1, u2 (the closed loop nu' = u of (12)); v_r', omega_r'
     written as ddmr.control's v_r_dot, omega_r_dot.
     """
-    robot = kin.base_velocity_map("A") * kin.nu_vector()
-    ref = reference_velocity()
-    return {x.diff(t): robot[0], y.diff(t): robot[1], phi.diff(t): robot[2],
-            ctl.x_r.diff(t): ref[0], ctl.y_r.diff(t): ref[1], ctl.phi_r.diff(t): ctl.omega_r,
-            v.diff(t): ctl.u1, omega.diff(t): ctl.u2,
+    of_A = dict(zip((x, y, phi), kin.base_velocity_map("A") * kin.nu_vector()))
+    of_reference = dict(zip((ctl.x_r, ctl.y_r), reference_velocity()))
+    return {**{q.diff(t): rate for q, rate in (*of_A.items(), *of_reference.items())},
+            ctl.phi_r.diff(t): ctl.omega_r, v.diff(t): ctl.u1, omega.diff(t): ctl.u2,
             ctl.v_r.diff(t): ctl.v_r_dot, ctl.omega_r.diff(t): ctl.omega_r_dot}
 
 
@@ -160,7 +142,7 @@ def acceleration_law():
         raise RuntimeError("nu_d' must not depend on the robot's acceleration")
     law = (sp.Matrix(nu_d_dot) + jacobian().T * sp.Matrix(position_error())
            + sp.diag(k3, k4) * sp.Matrix(velocity_errors()))
-    return tuple(reduce_heading(u) for u in law)
+    return tuple(kin.tidy(u) for u in law)   # sin(phi) at most linear: the canonical form
 
 
 @functools.lru_cache(maxsize=None)
@@ -183,7 +165,7 @@ def zero_dynamics():
 # --- what ddmr.numeric's point-A law computes --------------------------------------------------
 
 def symbolic_outputs():
-    """[u1, u2, x_e, y_e, phi_e, e4, e5] as symbolic expressions (ddmr.control's outputs' order).
+    """[u1, u2, x_e, y_e, phi_e, e4, e5] as symbolic expressions (ddmr.layout.LAW_OUTPUTS' order).
 
     x_e, y_e, phi_e are the error pose (14) of A (robot frame), for comparison with the paper's
     law; e4, e5 are this law's velocity errors nu_d - nu.

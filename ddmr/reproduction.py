@@ -8,8 +8,7 @@ score_readings()   every reading judged on all the quotes at once: {name: Readin
 matrix_table(), main_table()   the Markdown tables of reproduce/02 and the README
 
 The quotes are typed once in ddmr.paper; the key numbers a reading is judged on are
-ddmr.summary's (re-exported here: key_numbers, published_key_numbers, ...); the runs come from
-ddmr.simulation.
+ddmr.summary's; the runs come from ddmr.simulation.
 """
 from __future__ import annotations
 
@@ -19,21 +18,18 @@ import warnings
 
 import numpy as np
 
-from .checks import check_reference, choice
+from .checks import choice
+from .codegen import LoopConfig
 from .formatting import format_significant
+from .layout import check_reference
 from .metrics import PEAK_WINDOW, grid_extreme, settle_time
 from .paper import PAPER_QUOTES, QUOTE_TITLES, SHAPES, figure_scale
 from .parameters import TABLE_I
-from .scenario import POSE0, T_FINAL, paper_reference
-from .simulation import simulate, simulate_sampled
-from .summary import (FLOQUET_DEFINITIONS, FLOQUET_DIGITS, KEY_DEFINITIONS, KEY_NUMBER_DIGITS,
-                      floquet_key_numbers, key_numbers, paper_text, paper_value,
-                      published_key_numbers, rounded_key_numbers)
+from .scenario import POSE0, T_FINAL, Start, paper_reference
+from .simulation import Sampling, Solver, simulate, simulate_sampled
+from .summary import key_numbers
 
-__all__ = ["KEY_DEFINITIONS", "paper_value", "paper_text", "key_numbers", "FLOQUET_DEFINITIONS",
-           "floquet_key_numbers", "KEY_NUMBER_DIGITS", "rounded_key_numbers", "FLOQUET_DIGITS",
-           "published_key_numbers", "ERROR_VIEWS",
-           "MAIN_VIEW", "SIMULINK_DEFAULTS", "READINGS", "NOT_TRIED", "run_readings",
+__all__ = ["ERROR_VIEWS", "MAIN_VIEW", "SIMULINK_DEFAULTS", "READINGS", "NOT_TRIED", "run_readings",
            "TOLERANCE_RANGE", "tolerances_for_time", "settling_curve", "torque_shapes",
            "reading_values", "RELATIVE_TOLERANCE", "PLOT_FRACTION", "MATCHES", "VERDICT_RULE",
            "judge", "ReadingScore", "score_reading", "score_readings", "main_table", "matrix_table"]
@@ -56,27 +52,34 @@ MAIN_VIEW = "robot frame, q_r - q"
 #: solver's steps (refine factor 1).  MathWorks documents them under "Max step size" and
 #: "Relative tolerance"; scipy's RK45 controls its step somewhat differently from ode45.
 SIMULINK_DEFAULTS = dict(method="RK45", rtol=1e-3, atol=1e-6, max_step=T_FINAL / 50, t_eval="steps")
+_SIMULINK = {"solver": Solver(**{k: v for k, v in SIMULINK_DEFAULTS.items() if k != "t_eval"}),
+             "t_eval": SIMULINK_DEFAULTS["t_eval"]}
+#: The start of the reading "reference_velocity": the robot at the reference's velocity at t = 0.
+_AT_REFERENCE_VELOCITY = "reference velocity"
 
 #: The readings of Sec. V, each one change from the main scenario: "run" says how to run it
-#: ("simulate" or "sampled", with kwargs; velocity0="reference" means (v_r(0), omega_r(0))),
-#: "view" which ERROR_VIEWS the errors are read in, "label" what it is, "text" why the text
-#: allows it (with the erratum).
+#: ("simulate" or "sampled", with the keyword arguments "kwargs"; a start of "reference velocity"
+#: is the paper's with (v, omega)(0) = (v_r(0), omega_r(0))), "view" which ERROR_VIEWS the errors
+#: are read in, "label" what it is, "text" why the text allows it (with the erratum).
 READINGS = {
     "main": dict(run="simulate", kwargs={}, label="main scenario",
                  text="phi_r(0) = -1 (2t - cos t), robot at rest at [0, 0, 0], (14) and (27) "
                       "corrected, point C (E44)"),
-    "equal_headings": dict(run="simulate", kwargs={"reference_pose0": POSE0},
+    "equal_headings": dict(run="simulate", kwargs={"start": Start(reference_pose=POSE0)},
                            label="reference starts on the robot",
                            text="both poses at [0, 0, 0], phi_r(0) = 0 (E39, E44)"),
-    "reference_velocity": dict(run="simulate", kwargs={"velocity0": "reference"},
+    "reference_velocity": dict(run="simulate", kwargs={"start": _AT_REFERENCE_VELOCITY},
                                label="robot starts at the reference velocity",
                                text="(v, omega)(0) = (v_r, omega_r)(0); Sec. V gives no initial "
                                     "velocity (E39)"),
-    "printed_14": dict(run="simulate", kwargs={"error_pose": "printed"}, label="printed (14)",
+    "printed_14": dict(run="simulate", kwargs={"loop": LoopConfig(error_pose="printed")},
+                       label="printed (14)",
                        text="the error pose with (14)'s matrix as printed (E22)"),
-    "printed_27": dict(run="simulate", kwargs={"law": "printed"}, label="printed (27)",
+    "printed_27": dict(run="simulate", kwargs={"loop": LoopConfig(law="printed")},
+                       label="printed (27)",
                        text="u1 with v_r where v_r' belongs, as printed twice (E33)"),
-    "point_A": dict(run="simulate", kwargs={"plant_point": "A"}, label="point-A kinematics",
+    "point_A": dict(run="simulate", kwargs={"loop": LoopConfig(plant_point="A")},
+                    label="point-A kinematics",
                     text="the plant moves the paper's point A by (6) (E24)"),
     "robot_q_minus_q_r": dict(run="main", view="robot frame, q - q_r", label="robot frame, $q - q_r$",
                               text="Fig. 9 plots q - q_r in the robot frame (E41)"),
@@ -85,16 +88,16 @@ READINGS = {
     "global_q_minus_q_r": dict(run="main", view="global frame, q - q_r",
                                label="global frame, $q - q_r$",
                                text="Fig. 9 plots q - q_r in the global frame (E41)"),
-    "sampled_1e-3": dict(run="sampled", kwargs={"step": 1e-3, "derivative": "exact"},
+    "sampled_1e-3": dict(run="sampled", kwargs={"sampling": Sampling(step=1e-3, derivative="exact")},
                          label="sampled law, 1 ms",
                          text="the law at a 1 ms sample step, torques held (E38)"),
-    "fd_1e-3": dict(run="sampled", kwargs={"step": 1e-3, "derivative": "backward"},
+    "fd_1e-3": dict(run="sampled", kwargs={"sampling": Sampling(step=1e-3, derivative="backward")},
                     label="finite difference, 1 ms",
                     text="q_e' by a backward difference at 1 ms, Sec. V's 'finite difference' (E38)"),
-    "fd_1e-2": dict(run="sampled", kwargs={"step": 1e-2, "derivative": "backward"},
+    "fd_1e-2": dict(run="sampled", kwargs={"sampling": Sampling(step=1e-2, derivative="backward")},
                     label="finite difference, 10 ms",
                     text="q_e' by a backward difference at 10 ms (E38)"),
-    "simulink_defaults": dict(run="simulate", kwargs=SIMULINK_DEFAULTS, label="Simulink's solver defaults",
+    "simulink_defaults": dict(run="simulate", kwargs=_SIMULINK, label="Simulink's solver defaults",
                               text="ode45-like RK45, rtol 1e-3, max step 0.2 s, output at the "
                                    "solver's steps (Sec. V used Simulink, settings not given)"),
 }
@@ -127,10 +130,11 @@ def run_readings(names=None, params=TABLE_I, reference=paper_reference, t_final=
             runs[name] = runs["main"]
             continue
         kwargs = dict(spec.get("kwargs", {}))
-        if kwargs.get("velocity0") == "reference":
-            kwargs["velocity0"] = check_reference(reference, 0.0)[:2]
+        if kwargs.get("start") == _AT_REFERENCE_VELOCITY:
+            at = check_reference(reference, 0.0)
+            kwargs["start"] = Start(velocity=(at.v_r, at.omega_r))
         run = simulate if spec["run"] == "simulate" else simulate_sampled
-        runs[name] = run(params=params, reference=reference, t_final=t_final, **kwargs)
+        runs[name] = run(params, reference, t_final, **kwargs)
     return {name: runs[name] for name in names}
 
 

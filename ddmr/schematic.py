@@ -19,7 +19,7 @@ import numpy as np
 import sympy as sp
 
 from . import kinematics as kin
-from .parameters import TABLE_I, RobotParameters
+from .parameters import TABLE_I, robot_parameters
 from .plotting import OKABE_ITO, apply_style
 from .symbols import L, R, d, m_a, m_w, phi, x, y
 
@@ -35,12 +35,11 @@ _CASTOR = (0.125, 0.0)  # the front free wheel
 def geometry(params=TABLE_I, pose=POSE) -> dict:
     """{"A", "C", "P_R", "P_L", "G"}: 2-vectors (numpy) of the points, and "e", "n" (the heading
     and the unit vector to its left), for the pose (x_A, y_A, phi) of A."""
-    if not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters, got {params!r}")
+    robot_parameters("params", params)
     if len(pose) != 3 or not all(math.isfinite(float(p)) for p in pose):
         raise ValueError(f"pose must be three finite numbers (x_A, y_A, phi), got {pose!r}")
     values = {L: params.L, d: params.d, R: params.R, m_a: params.m_a, m_w: params.m_w,
-              x: pose[0], y: pose[1], phi: pose[2]}
+              **dict(zip((x, y, phi), pose))}
     points = dict(kin.point_positions("A"))
     points["G"] = (m_a * points["A"] + m_w * (points["P_R"] + points["P_L"])) / (m_a + 2 * m_w)
     out = {name: np.array(sp.Matrix(p).xreplace(values), dtype=float).ravel() for name, p in points.items()}

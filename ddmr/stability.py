@@ -18,10 +18,11 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from . import control, numeric, scenario
-from .checks import check_reference, finite_vector, in_range, perturbed, positive, real
-from .parameters import TABLE_I, RobotParameters
-from .scenario import REFERENCE_POSE0, paper_reference
-from .simulation import simulate
+from .checks import finite_vector, in_range, positive, real
+from .layout import check_reference, perturbed
+from .parameters import TABLE_I, robot_parameters
+from .scenario import REFERENCE_POSE0, Start, paper_reference
+from .simulation import ATOL_RANGE, RTOL_RANGE, Solver, simulate
 from .symbols import GAINS, t
 
 __all__ = ["REFERENCE_PERIOD", "VARIATIONAL_RTOL", "VARIATIONAL_ATOL", "DIFFERENCE_STEP",
@@ -102,15 +103,15 @@ class Floquet:
 
 
 def _check_params(params):
-    if not isinstance(params, RobotParameters):
-        raise ValueError(f"params must be a RobotParameters, got {params!r}")
+    robot_parameters("params", params)
     return tuple(getattr(params, k.name) for k in GAINS)
 
 
 def _check_periodic(reference, period, t0):
     """A ValueError unless v_r, omega_r repeat after `period` (where A(t) depends on them)."""
     for s in np.linspace(0.0, period, 7):
-        now, later = reference(t0 + s)[:2], reference(t0 + s + period)[:2]
+        now, later = ((values.v_r, values.omega_r) for values in
+                      (check_reference(reference, t0 + s), check_reference(reference, t0 + s + period)))
         if any(abs(a - b) > PERIODIC_TOLERANCE * max(1.0, abs(a)) for a, b in zip(now, later)):
             raise ValueError(f"reference must have the period {period:g} s: its (v_r, omega_r) is "
                              f"{tuple(now)} at t = {t0 + s:g} s and {tuple(later)} one period later")
@@ -151,8 +152,9 @@ def linearised_matrix(time, params=TABLE_I, reference=paper_reference):
     (True, 2.0, 2.0)
     """
     gains = _check_params(params)
-    v_r, omega_r = check_reference(reference, time)[:2]
-    return np.asarray(numeric.linearised_loop_function()(v_r, omega_r, *gains), dtype=float)
+    values = check_reference(reference, time)
+    return np.asarray(numeric.linearised_loop_function()(values.v_r, values.omega_r, *gains),
+                      dtype=float)
 
 
 def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD, t0=0.0,
@@ -160,7 +162,7 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     """The monodromy matrix Phi(t0 + period, t0) of eps' = A(t) eps, from the variational equation.
 
     Phi' = A(t) Phi, Phi(t0) = I, integrated with solve_ivp's DOP853 (the identity through
-    ddmr.checks.perturbed, as every initial state).
+    ddmr.layout.perturbed, as every initial state).
 
     Parameters
     ----------
@@ -174,7 +176,7 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     t0 : float, optional
         The start (s).
     rtol, atol : float, optional
-        The integration tolerances, rtol in [100 eps, 1e-3], atol in [1e-300, 1e-6].
+        The integration tolerances, in ddmr.simulation.RTOL_RANGE and ATOL_RANGE.
 
     Returns
     -------
@@ -212,16 +214,16 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     t0 = real("t0", t0, low=None)
     check_reference(reference, t0)
     period = positive("period", period)
-    rtol = in_range("rtol", rtol, (100 * np.finfo(float).eps, 1e-3))
-    atol = in_range("atol", atol, (1e-300, 1e-6))
+    rtol = in_range("rtol", rtol, RTOL_RANGE)
+    atol = in_range("atol", atol, ATOL_RANGE)
     _check_periodic(reference, period, t0)
     A = numeric.linearised_loop_function()
 
     def rhs(time, y):
-        v_r, omega_r = reference(time)[:2]
-        return (A(v_r, omega_r, *gains) @ y.reshape(5, 5)).ravel()
+        values = check_reference(reference, time)
+        return (A(values.v_r, values.omega_r, *gains) @ y.reshape(5, 5)).ravel()
 
-    start = np.array(perturbed("Phi0", tuple(np.eye(5).ravel())))
+    start = np.array(perturbed(tuple(np.eye(5).ravel())))
     sol = solve_ivp(rhs, (t0, t0 + period), start, method="DOP853", rtol=rtol, atol=atol)
     if sol.status != 0:
         raise RuntimeError(f"the variational equation was not integrated: {sol.message}")
@@ -240,7 +242,8 @@ def error_start(errors, params=TABLE_I, reference=paper_reference,
     x_e0, y_e0, phi_e0, e40, e50 = finite_vector("errors", errors, 5)
     x_r0, y_r0, phi_r0 = finite_vector("reference_pose0", reference_pose0, 3)
     gains = dict(zip(GAINS, _check_params(params)))
-    v_r0, omega_r0 = check_reference(reference)[:2]
+    values = check_reference(reference)
+    v_r0, omega_r0 = values.v_r, values.omega_r
     heading = phi_r0 - phi_e0
     c, s = math.cos(heading), math.sin(heading)
     pose = (x_r0 - (c * x_e0 - s * y_e0), y_r0 - (s * x_e0 + c * y_e0), heading)
@@ -314,9 +317,9 @@ def monodromy_by_differences(params=TABLE_I, reference=paper_reference, period=R
         for sign in (1.0, -1.0):
             pose0, velocity0 = error_start(sign * step * np.eye(5)[axis], params, reference,
                                            reference_pose0)
-            run = simulate(params, reference, t_final=period, pose0=pose0, velocity0=velocity0,
-                           reference_pose0=reference_pose0, rtol=rtol, atol=atol,
-                           t_eval=np.array([0.0, period]))
+            run = simulate(params, reference, t_final=period,
+                           start=Start(pose0, velocity0, reference_pose0),
+                           solver=Solver(rtol=rtol, atol=atol), t_eval=np.array([0.0, period]))
             ends.append(error_path(run))
         columns.append(ends[0] - ends[1])
     at_start = np.column_stack([c[:, 0] for c in columns])

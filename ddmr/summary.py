@@ -1,13 +1,16 @@
 """The key numbers of a run: the values Sec. V is compared on, each with its unit, its
-definition and the paper's value, and as figures/key_numbers.json publishes them (rounded).
+definition and the paper's value, and as figures/key_numbers.json publishes them (rounded); and
+how a study publishes numbers of its own (write_numbers, extrapolated).
 
 The quotes are typed once in ddmr.paper, the metrics are ddmr.metrics'; the comparison with the
 readings of Sec. V's text (verdicts, tables) is ddmr.reproduction.
 """
 from __future__ import annotations
 
+import json
 import warnings
 
+from .files import write_text
 from .formatting import round_significant
 from .metrics import PEAK_WINDOW, settle_time, signal_at, signed_extreme
 from .paper import PAPER_QUOTES, QUOTE_TITLES
@@ -17,7 +20,7 @@ from .stability import monodromy
 
 __all__ = ["KEY_DEFINITIONS", "paper_value", "paper_text", "key_numbers", "FLOQUET_DEFINITIONS",
            "floquet_key_numbers", "KEY_NUMBER_DIGITS", "rounded_key_numbers", "FLOQUET_DIGITS",
-           "published_key_numbers"]
+           "published_key_numbers", "write_numbers", "extrapolated"]
 
 
 #: Definitions and units of key_numbers(); the paper's value comes from PAPER_QUOTES.
@@ -219,3 +222,46 @@ def published_key_numbers(sim):
     """
     return (rounded_key_numbers(key_numbers(sim))
             | rounded_key_numbers(floquet_key_numbers(sim.params), FLOQUET_DIGITS))
+
+
+def write_numbers(numbers, path):
+    """Write {key: {"value", "unit", "definition"}} as JSON (sorted keys, indent 2), atomically
+    (ddmr.files.write_text).
+
+    Parameters
+    ----------
+    numbers : dict
+        The numbers, each with exactly its value, unit and definition.
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    pathlib.Path
+        path.
+
+    Raises
+    ------
+    ValueError
+        Naming the key, if an entry is not such a dict.
+    """
+    for key, entry in numbers.items():
+        if not isinstance(entry, dict) or set(entry) != {"value", "unit", "definition"}:
+            raise ValueError(f"numbers[{key!r}] must be a dict with exactly value, unit and "
+                             f"definition, got {entry!r}")
+    return write_text(path, json.dumps(numbers, sort_keys=True, indent=2) + "\n")
+
+
+def extrapolated(values):
+    """First-order Richardson extrapolation of a quantity measured at resolutions h, h/2, h/4,
+    ...: 2 q(h/2) - q(h) for each consecutive pair (one fewer than values).
+
+    Examples
+    --------
+    >>> extrapolated([1.5, 1.25, 1.125])   # q(h) = 1 + h
+    [1.0, 1.0]
+    """
+    values = [float(v) for v in values]
+    if len(values) < 2:
+        raise ValueError(f"values must hold a quantity at two or more resolutions, got {values!r}")
+    return [2 * fine - coarse for coarse, fine in zip(values, values[1:])]

@@ -16,7 +16,7 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["dop853", "rk4", "step"]
+__all__ = ["dop853", "rk4", "TABLEAUS", "step"]
 
 #: DOP853's nodes c_1..c_12.
 _DOP853_C = (
@@ -112,6 +112,11 @@ def rk4():
     A, b, c = _tableau(("0", "1/2", "1/2", "1"), (("1/2",), ("0", "1/2"), ("0", "0", "1")),
                        ("1/6", "1/3", "1/3", "1/6"))
     return A, b, c, 4
+
+
+#: The tableaus by name, as a fixed-step integrator's choices (ddmr.batch.FixedStep.tableau):
+#: "DOP853", the 12-stage, 8th-order Dormand-Prince formula, and "RK4", the classical 4-stage one.
+TABLEAUS = {"DOP853": dop853, "RK4": rk4}
 
 
 def step(rates, t, state, h, tableau, work=None):

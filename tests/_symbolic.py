@@ -10,10 +10,13 @@ from ddmr import control as ctl
 from ddmr import dynamics as dyn
 from ddmr.symbols import omega, phi, substitutions, tau_L, tau_R, v, x, y
 
-ARGS = sp.symbols(ctl.CONTROL_LAW_ARGS)
-_STATE = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r), ARGS))
-_STATE.update({ctl.v_r_dot: ARGS[10], ctl.omega_r_dot: ARGS[11], tau_R: sp.Symbol("tau_R"),
-               tau_L: sp.Symbol("tau_L")})
+#: The arguments of law(), in the order of the generated functions' arguments (ddmr.layout's
+#: ARGUMENTS), typed here again so that a change of that order fails the comparisons.
+ARGS = sp.symbols("x y phi v omega x_r y_r phi_r v_r omega_r v_r_dot omega_r_dot")
+_STATE = dict(zip((x, y, phi, v, omega, ctl.x_r, ctl.y_r, ctl.phi_r, ctl.v_r, ctl.omega_r,
+                   ctl.v_r_dot, ctl.omega_r_dot), ARGS))
+_STATE.update({tau_R: sp.Symbol("tau_R"), tau_L: sp.Symbol("tau_L")})
+_V, _OMEGA = _STATE[v], _STATE[omega]
 
 
 def _lambdify(args, exprs, params):
@@ -32,11 +35,10 @@ def law(params, variant="corrected", error_variant="corrected"):
 @functools.lru_cache(maxsize=None)
 def torques(params):
     """f(v, omega, u1, u2) -> [tau_R, tau_L]: the torque law (11)."""
-    return _lambdify((ARGS[3], ARGS[4], dyn.u1, dyn.u2), dyn.torque_law(), params)
+    return _lambdify((_V, _OMEGA, dyn.u1, dyn.u2), dyn.torque_law(), params)
 
 
 @functools.lru_cache(maxsize=None)
 def nu_dot(params):
     """f(v, omega, tau_R, tau_L) -> [v', omega']: the reduced model (10)."""
-    return _lambdify((ARGS[3], ARGS[4], *sp.symbols("tau_R tau_L")), dyn.reduced_model().nu_dot,
-                     params)
+    return _lambdify((_V, _OMEGA, *sp.symbols("tau_R tau_L")), dyn.reduced_model().nu_dot, params)

@@ -12,6 +12,7 @@ import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from ddmr import TABLE_I, animation  # noqa: E402
+from ddmr.codegen import LoopConfig  # noqa: E402
 
 
 def _run(t_final=2.0, plant_point="C"):
@@ -20,7 +21,7 @@ def _run(t_final=2.0, plant_point="C"):
     phi = np.full_like(t, math.atan2(0.5, 1.0))
     x, y = 0.8 * t, 0.4 * t
     return types.SimpleNamespace(t=t, x=x, y=y, phi=phi, x_r=x, y_r=y + 0.7, phi_r=phi + 1.0,
-                                 params=TABLE_I, settings={"plant_point": plant_point})
+                                 params=TABLE_I, loop=LoopConfig(plant_point=plant_point))
 
 
 def test_shapes_at_the_origin_heading_along_x():

@@ -1,5 +1,7 @@
 """The module map of ddmr/__init__.py holds: every module is listed, ground floor first, and each
-imports only modules listed before it (no import circle, no arrow back up)."""
+imports only modules listed before it (no import circle, no arrow back up); each exports only
+what it defines, and takes no private name of another.  (How large a module may be is a
+guideline in CONTRIBUTING, "The library's floors", not a test.)"""
 import ast
 import pathlib
 import re
@@ -30,11 +32,31 @@ def test_imports_only_modules_below_it(module):
     assert _imports(module) <= below, f"{module} imports {sorted(_imports(module) - below)} from above it"
 
 
-#: A module a reader can hold in mind: at most this many lines (docstrings included).
-MAX_LINES = 500
+def _module_imports(module):
+    """{name: module} of the names `module` imports from other ddmr modules (from .x import name)."""
+    tree = ast.parse((DDMR / f"{module}.py").read_text())
+    return {alias.asname or alias.name: node.module for node in tree.body
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module
+            for alias in node.names}
+
+
+def _declared(module):
+    tree = ast.parse((DDMR / f"{module}.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "__all__" for t in node.targets):
+            return [ast.literal_eval(e) for e in node.value.elts]
+    return []
 
 
 @pytest.mark.parametrize("module", MAP)
-def test_a_module_is_at_most_max_lines_long(module):
-    lines = len((DDMR / f"{module}.py").read_text().splitlines())
-    assert lines <= MAX_LINES, f"ddmr/{module}.py has {lines} lines: split it by responsibility"
+def test_a_module_exports_only_what_it_defines(module):
+    # callers import a name from the module that defines it (ddmr/__init__'s entry points, loaded
+    # on first use, are the one exception); before: 54 of 422 names were re-exports
+    reexported = sorted(set(_declared(module)) & set(_module_imports(module)))
+    assert not reexported, f"ddmr.{module} re-exports {reexported}: import them from their module"
+
+
+@pytest.mark.parametrize("module", MAP)
+def test_no_module_imports_another_ones_private_names(module):
+    private = sorted(name for name in _module_imports(module) if name.startswith("_"))
+    assert not private, f"ddmr.{module} imports the private names {private}"

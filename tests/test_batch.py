@@ -13,10 +13,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import _symbolic
-from ddmr import TABLE_I, batch, control, metrics, numeric, simulation
-from ddmr.scenario import REFERENCE_POSE0
-from ddmr.scenario import paper_reference
-from ddmr.simulation import STATE_NAMES
+from ddmr import TABLE_I, batch, metrics, numeric, simulation
+from ddmr.batch import FixedStep, Torques
+from ddmr.codegen import LoopConfig
+from ddmr.layout import LAW_OUTPUTS, STATE_NAMES
+from ddmr.scenario import REFERENCE_POSE0, Start, paper_reference
+from ddmr.simulation import Sampling
 
 MISMATCHED = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02)
 
@@ -24,7 +26,7 @@ MISMATCHED = dataclasses.replace(TABLE_I, m_a=13.0, I_a=0.3, d=0.05, R=0.02)
 @pytest.fixture(scope="module")
 def main_runs():
     """The main scenario by the batch (its default method and step) and by solve_ivp."""
-    run = batch.simulate_batch(TABLE_I, output_step=0.01)
+    run = batch.simulate_batch(TABLE_I, solver=FixedStep(output_step=0.01))
     return run, simulation.simulate(t_eval=run.t)
 
 
@@ -39,15 +41,16 @@ def test_main_scenario_agrees_with_solve_ivp_to_1e_6_in_every_state(main_runs):
 
 @pytest.mark.slow
 def test_point_A_plant_agrees_with_solve_ivp():
-    run = batch.simulate_batch(TABLE_I, plant_point="A", t_final=4.0)
-    reference = simulation.simulate(plant_point="A", t_final=4.0, t_eval=run.t)
+    point_A = LoopConfig(plant_point="A")
+    run = batch.simulate_batch(TABLE_I, loop=point_A, t_final=4.0)
+    reference = simulation.simulate(loop=point_A, t_final=4.0, t_eval=run.t)
     for name in STATE_NAMES:
         assert np.max(np.abs(run[name][0] - getattr(reference, name))) < 1e-6, name
 
 
 @pytest.mark.slow
 def test_rk4_agrees_too_and_the_methods_agree_with_each_other():
-    rk4 = batch.simulate_batch(TABLE_I, method="RK4", step=2.5e-3, t_final=1.0)
+    rk4 = batch.simulate_batch(TABLE_I, solver=FixedStep(tableau="RK4", step=2.5e-3), t_final=1.0)
     dop = batch.simulate_batch(TABLE_I, t_final=1.0)
     for name in STATE_NAMES:
         assert np.max(np.abs(rk4[name] - dop[name])) < 1e-6, name
@@ -85,8 +88,9 @@ def test_each_run_has_its_own_plant_controller_limit_and_disturbance():
     controllers = [TABLE_I, TABLE_I, dataclasses.replace(TABLE_I, k1=2.0, k3=4.0), MISMATCHED]
     limits = [np.inf, np.inf, 1.5, np.inf]
     dist = (np.array([0.0, 0.05, 0.0, -0.02]), np.array([0.0, -0.03, 0.0, 0.01]))
-    run = batch.simulate_batch(plants, controllers, t_final=1.0, output_step=0.04, step=0.002,
-                               torque_limit=limits, disturbance=lambda t: dist)
+    run = batch.simulate_batch(plants, controllers, t_final=1.0,
+                               solver=FixedStep(output_step=0.04, step=0.002),
+                               torques=Torques(limit=limits, disturbance=lambda t: dist))
     for i in range(4):
         times, states = scalar_closed_loop(plants[i], controllers[i], 1.0, limits[i],
                                            (dist[0][i], dist[1][i]))
@@ -138,10 +142,11 @@ def test_settling_time_agrees_with_key_numbers(main_runs):
 def test_one_settling_time_for_a_run_and_a_batch():
     """metrics.settle_time: a run that starts on the reference never leaves the band (0.0, as for
     a Simulation); a batch's time is the sampled run's linear interpolation of the same margin."""
-    on_reference = dict(pose0=REFERENCE_POSE0, velocity0=paper_reference(0.0)[:2], t_final=2.0)
-    assert metrics.settle_time(batch.simulate_batch(n_runs=2, **on_reference)).tolist() == [0.0, 0.0]
+    v_r, omega_r, _, _ = paper_reference(0.0)
+    on_reference = dict(start=Start(REFERENCE_POSE0, (v_r, omega_r), REFERENCE_POSE0), t_final=2.0)
+    assert metrics.settle_time(batch.simulate_batch([TABLE_I] * 2, **on_reference)).tolist() == [0.0, 0.0]
     assert metrics.settle_time(simulation.simulate(**on_reference)) == 0.0
-    sampled = simulation.simulate_sampled(step=0.02, derivative="exact", t_final=3.0)
+    sampled = simulation.simulate_sampled(t_final=3.0, sampling=Sampling(step=0.02, derivative="exact"))
     margin = metrics.settle_margin({n: getattr(sampled, n) for n in ("x_e", "y_e", "phi_e")})
     last = np.flatnonzero(margin >= 0)[-1]
     assert sampled.t[last] < metrics.settle_time(sampled) < sampled.t[last + 1]
@@ -150,49 +155,67 @@ def test_one_settling_time_for_a_run_and_a_batch():
 
 
 def test_point_A_law_runs_in_the_batch_like_its_scalar_version():
-    run = batch.simulate_batch(TABLE_I, plant_point="A", law="point_A", t_final=1.0)
-    law = numeric.control_law(TABLE_I, "point_A")
-    s = [run[n][0] for n in STATE_NAMES]
+    loop = LoopConfig(law="point_A", plant_point="A")
+    run = batch.simulate_batch(TABLE_I, loop=loop, t_final=1.0)
+    law = numeric.control_law(TABLE_I, loop)
     for j in (0, 10, 50):
         vr, wr, vrd, wrd = paper_reference(run.t[j])
-        expected = law(s[0][j], s[1][j], s[2][j], s[3][j], s[4][j], s[7][j], s[8][j], s[9][j],
-                       vr, wr, vrd, wrd)
-        got = [run[n][0][j] for n in control.CONTROL_LAW_OUTPUTS]
+        state = [run[n][0][j] for n in ("x", "y", "phi", "v", "omega", "x_r", "y_r", "phi_r")]
+        expected = law(*state, vr, wr, vrd, wrd)
+        got = [run[n][0][j] for n in LAW_OUTPUTS]
         np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("kwargs, message", [
     (dict(plant_params=[TABLE_I] * 3, controller_params=[TABLE_I] * 2), "same number of runs"),
-    (dict(plant_params=batch.parameter_arrays(TABLE_I, m_a=[10.0, 11.0]), torque_limit=[1, 2, 3]),
+    (dict(plant_params=batch.parameter_arrays(TABLE_I, m_a=[10.0, 11.0]),
+          torques=Torques(limit=[1, 2, 3])), "same number of runs"),
+    (dict(start=Start(pose=([0.0, 0.1], 0.0, 0.0)), plant_params=[TABLE_I] * 3),
      "same number of runs"),
-    (dict(pose0=([0.0, 0.1], 0.0, 0.0), n_runs=3), "n_runs"),
     (dict(plant_params=[]), "empty"),
     (dict(plant_params=batch.parameter_arrays(TABLE_I, R=[])), "empty"),
     (dict(plant_params=batch.parameter_arrays(TABLE_I, R=[0.02, math.nan])), r"\['R'\]\[1\]"),
     (dict(plant_params=batch.parameter_arrays(TABLE_I, m_a=[10.0, -1.0])), r"\['m_a'\]\[1\]"),
     (dict(controller_params=batch.parameter_arrays(TABLE_I, k1=math.inf)), "k1"),
     (dict(plant_params={"m_a": 10.0}), "missing"),
-    (dict(plant_params=[TABLE_I, "robot"]), r"plant_params\[1\]"),
-    (dict(pose0=(0.0, math.nan, 0.0)), r"pose0\[1\]"),
-    (dict(velocity0=(0.0,)), "velocity0"),
-    (dict(torque_limit=-1.0), "torque_limit"),
-    (dict(torque_limit=[1.0, math.nan]), "torque_limit"),
-    (dict(disturbance=0.1), "disturbance"),
-    (dict(disturbance=lambda t: (0.1,)), "disturbance"),
-    (dict(disturbance=lambda t: (math.nan, 0.0)), "disturbance"),
+    (dict(torques=Torques(disturbance=lambda t: (0.1,))), "disturbance"),
+    (dict(torques=Torques(disturbance=lambda t: (math.nan, 0.0))), "disturbance"),
     (dict(t_final=0.0), "t_final"),
-    (dict(step=math.inf), "step"),
-    (dict(law="unknown"), "law"),
-    (dict(plant_point="B"), "plant_point"),
-    (dict(method="Euler"), "method"),
     (dict(record=("x", "speed")), "record"),
     (dict(reference=lambda t: (2.0, math.nan, 0.0, 0.0)), "reference"),
-    (dict(law="point_A", controller_params=dataclasses.replace(TABLE_I, d=0.0)), "d"),
+    (dict(loop=LoopConfig(law="point_A"), controller_params=dataclasses.replace(TABLE_I, d=0.0)),
+     r"controller's d \(the point-A law needs d > 0"),
 ])
 def test_bad_input_raises_value_error_naming_it(kwargs, message):
     kwargs.setdefault("t_final", 0.1)
     with pytest.raises(ValueError, match=message):
         batch.simulate_batch(**kwargs)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Start(pose=(0.0, math.nan, 0.0)), r"pose y must be finite"),
+    (lambda: Start(velocity=(0.0,)), "velocity must have 2 entries"),
+    (lambda: Torques(limit=-1.0), "torque limit must be > 0"),
+    (lambda: Torques(limit=[1.0, math.nan]), r"torque limit\[1\] must be not NaN"),
+    (lambda: Torques(disturbance=0.1), "disturbance must be None or callable"),
+    (lambda: FixedStep(step=math.inf), "step must be finite"),
+    (lambda: FixedStep(tableau="Euler"), "tableau must be one of"),
+    (lambda: LoopConfig(law="unknown"), "law must be one of"),
+    (lambda: LoopConfig(plant_point="B"), "plant_point must be one of"),
+])
+def test_bad_options_are_refused_by_their_records(make, message):
+    with pytest.raises(ValueError, match=message):
+        make()
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(plant_params=[TABLE_I, "robot"]), r"plant_params\[1\]"), (dict(plant_params="robot"), "plant_params"),
+    (dict(start=((0.0, 0.0, 0.0), (0.0, 0.0))), "start"), (dict(loop="point_A"), "loop"),
+    (dict(torques=2.0), "torques"), (dict(solver={"step": 0.01}), "solver"),
+])
+def test_an_input_of_the_wrong_type_is_a_type_error_naming_it(kwargs, name):
+    with pytest.raises(TypeError, match=rf"^{name} must be a"):
+        batch.simulate_batch(t_final=0.1, **kwargs)
 
 
 def test_result_refuses_unrecorded_names():
@@ -204,7 +227,7 @@ def test_result_refuses_unrecorded_names():
 
 @pytest.mark.slow
 def test_the_batch_settles_with_a_two_pi_offset():
-    run = batch.simulate_batch(pose0=([0.0, 0.0], [0.0, 0.0], [0.0, 2 * math.pi]))
+    run = batch.simulate_batch(start=Start(pose=([0.0, 0.0], [0.0, 0.0], [0.0, 2 * math.pi])))
     times = metrics.settle_time(run)
     assert np.all(np.isfinite(times)) and times[0] == pytest.approx(times[1], abs=1e-6)
     assert np.all(np.abs(run["phi_e"]) <= math.pi)
@@ -214,7 +237,7 @@ def test_a_disturbance_that_changes_shape_names_the_time():
     def disturbance(t):
         return (0.0, 0.0) if t < 1.0 else (0.0, 0.0, 0.0)
     with pytest.raises(ValueError, match=r"disturbance.*t = 1"):
-        batch.simulate_batch(t_final=2.0, disturbance=disturbance)
+        batch.simulate_batch(t_final=2.0, torques=Torques(disturbance=disturbance))
 
 
 # --- hostile input -------------------------------------------------------------------------------
@@ -223,8 +246,9 @@ def test_a_reference_nan_is_named_with_its_time_not_taken_for_divergence():
     def nan_from_half(t):
         return (math.nan if 0.5 <= t < 0.52 else 2.0, 2.0, 0.0, 0.0)
     with pytest.raises(ValueError, match=r"reference must return 4 finite numbers .*\(nan, 2\.0, "
-                                         r"0\.0, 0\.0\) at t = 0\.5\b"):
-        batch.simulate_batch(reference=nan_from_half, t_final=1.0, n_runs=3)
+                                         r"0\.0, 0\.0\), with a value that is not a finite number, "
+                                         r"at t = 0\.5\b"):
+        batch.simulate_batch([TABLE_I] * 3, reference=nan_from_half, t_final=1.0)
 
 
 def test_a_run_whose_parameters_cannot_be_computed_with_is_named():
@@ -236,7 +260,7 @@ def test_a_run_whose_parameters_cannot_be_computed_with_is_named():
 
 def test_a_run_that_starts_beyond_the_state_limit_is_named():
     with pytest.raises(ValueError, match=r"run 1 starts beyond state_limit = 1e\+06: x = 2e\+06"):
-        batch.simulate_batch(pose0=([0.0, 2e6], [0.0, 0.0], [0.0, 0.0]), t_final=0.1)
+        batch.simulate_batch(start=Start(pose=([0.0, 2e6], [0.0, 0.0], [0.0, 0.0])), t_final=0.1)
 
 
 def test_a_batch_too_large_for_memory_is_refused_before_allocating(monkeypatch):
@@ -248,7 +272,7 @@ def test_a_batch_too_large_for_memory_is_refused_before_allocating(monkeypatch):
         raise AssertionError("simulate_batch began to allocate the recorded signals")
     monkeypatch.setattr(batch, "_Recorder", allocating)
     with pytest.raises(ValueError, match=r"1000000 runs .*need about 79\.9 GiB, more than the limit"):
-        batch.simulate_batch(n_runs=10**6)
+        batch.simulate_batch(batch.parameter_arrays(m_a=np.full(10**6, 10.0)))
 
 
 @pytest.mark.slow
@@ -262,7 +286,7 @@ def test_the_memory_estimate_bounds_what_a_batch_allocates(monkeypatch):
         estimates.append(n * (8 * len(record) * (n_out + 1) + batch.WORK_BYTES_PER_RUN))
         return original(n, n_out, record)
     monkeypatch.setattr(batch, "_check_memory", recording)
-    batch.simulate_batch(t_final=0.1, n_runs=2)    # the generated functions, outside the count
+    batch.simulate_batch([TABLE_I] * 2, t_final=0.1)    # the generated functions, outside the count
     for record in (batch.RECORDABLE, ("x",)):
         tracemalloc.start()
         batch.simulate_batch(batch.parameter_arrays(m_a=masses), t_final=0.5, record=record)

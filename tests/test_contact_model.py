@@ -3,7 +3,6 @@ first-order convergence to the no-slip model, the tip-over limit, the regularize
 friction in MuJoCo (against MuJoCo's own friction, which hops while it slides), bad input, and
 the import without MuJoCo.  The parts without MuJoCo: tests/test_mjcf.py, tests/test_coulomb.py."""
 import dataclasses
-import json
 import math
 import pathlib
 import re
@@ -14,9 +13,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from ddmr import TABLE_I
+from ddmr import TABLE_I, mjcf
 from ddmr import contact_model as cm
-from ddmr.simulation import simulate, simulate_sampled
+from ddmr.layout import SimulationError
+from ddmr.scenario import Start
+from ddmr.simulation import Sampling, simulate, simulate_sampled
 
 pytestmark = pytest.mark.slow  # MuJoCo
 
@@ -29,7 +30,7 @@ OTHER = dataclasses.replace(TABLE_I, m_a=7.0, m_w=0.3, I_a=0.25, I_m=0.002, I_w=
 @pytest.fixture(scope="module")
 def short_run():
     """The first 0.5 s of the paper's scenario, ddmr's sampled loop (its defaults)."""
-    return simulate_sampled(step=1e-3, derivative="exact", t_final=0.5)
+    return simulate_sampled(t_final=0.5, sampling=Sampling(derivative="exact"))
 
 
 def test_open_loop_converges_at_first_order(short_run):
@@ -37,11 +38,10 @@ def test_open_loop_converges_at_first_order(short_run):
     time constant (tau = 2 dt), the deviation from the no-slip model is first order in tau, so
     halving tau must halve it.  The tolerance comes from that law: the deviation at tau is
     predicted from the one at 2 tau as half of it, to 10 %.  (Measured: 2.002.)"""
-    ddmr_xy = np.column_stack([short_run.x, short_run.y])
     deviation = {}
     for tau in (2e-4, 4e-4):
-        states = cm.open_loop(short_run, cm.ContactSettings(time_constant=tau, timestep=tau / 2))
-        deviation[tau] = np.hypot(*(states[:, :2] - ddmr_xy).T).max()
+        states = cm.open_loop(short_run, mjcf.ContactSettings(time_constant=tau, timestep=tau / 2))
+        deviation[tau] = np.hypot(states["x"] - short_run.x, states["y"] - short_run.y).max()
     predicted = deviation[4e-4] / 2
     assert abs(deviation[2e-4] - predicted) < 0.1 * predicted, deviation
     travelled = np.hypot(np.diff(short_run.x), np.diff(short_run.y)).sum()
@@ -52,7 +52,7 @@ def test_mjcf_takes_every_number_from_the_parameters():
     """The compiled model's masses, inertias and geometry are the RobotParameters' (read back
     from MuJoCo, for a robot unlike Table I)."""
     p = OTHER
-    model = cm.build_model(p, cm.ContactSettings(height_A=0.01, caster_ahead=0.3))
+    model = cm.build_model(p, mjcf.ContactSettings(height_A=0.01, caster_ahead=0.3))
     base, right, left = (model.body(n) for n in ("base", "wheel_R", "wheel_L"))
     assert base.mass[0] == p.m_a and right.mass[0] == left.mass[0] == p.m_w
     assert np.allclose(base.inertia, [p.I_a / 2, p.I_a / 2, p.I_a])
@@ -70,23 +70,25 @@ def test_state_reading_matches_the_motion():
     step (semi-implicit Euler: q_{k+1} = q_k + h qvel_{k+1}), with the robot heading 3 rad, so
     that reading the world-frame linear velocity in the body frame would fail; phi is continued
     across +-pi."""
-    settings = cm.ContactSettings()
-    robot = cm.Robot(TABLE_I, settings, pose0=(0.5, -0.2, 3.0), velocity0=(1.0, 2.0))
-    x0, y0, phi0, v0, omega0 = robot.state()
-    assert (x0, y0) == (0.5, -0.2) and abs(phi0 - 3.0) < 1e-6
-    assert abs(v0 - 1.0) < 1e-9 and abs(omega0 - 2.0) < 1e-6
+    settings = mjcf.ContactSettings()
+    robot = cm.Robot(TABLE_I, settings, Start(pose=(0.5, -0.2, 3.0), velocity=(1.0, 2.0)))
+    start = robot.state()
+    assert (start["x"], start["y"]) == (0.5, -0.2) and abs(start["phi"] - 3.0) < 1e-6
+    assert abs(start["v"] - 1.0) < 1e-9 and abs(start["omega"] - 2.0) < 1e-6
     for _ in range(1000):  # 0.1 s at 2 rad/s: phi passes pi
         before = robot.state()
         robot.step(0.1, -0.05, settings.timestep)
         after = robot.state()
         h = settings.timestep
-        v_fd = ((after[0] - before[0]) * math.cos(after[2]) + (after[1] - before[1]) * math.sin(after[2])) / h
-        assert abs(v_fd - after[3]) < 1e-3 and abs((after[2] - before[2]) / h - after[4]) < 1e-3
-    assert after[2] > math.pi
+        v_fd = ((after["x"] - before["x"]) * math.cos(after["phi"])
+                + (after["y"] - before["y"]) * math.sin(after["phi"])) / h
+        assert abs(v_fd - after["v"]) < 1e-3
+        assert abs((after["phi"] - before["phi"]) / h - after["omega"]) < 1e-3
+    assert after["phi"] > math.pi
     (ground_R, surface_R, lateral_R), (ground_L, surface_L, lateral_L) = robot.wheel_speeds()
     assert abs(ground_R - surface_R) < 1e-3 and abs(ground_L - surface_L) < 1e-3  # rolling
     assert abs(lateral_R) < 1e-3 and abs(lateral_L) < 1e-3
-    assert abs(ground_R - ground_L - 2 * TABLE_I.L * after[4]) < 1e-3  # the right wheel outside
+    assert abs(ground_R - ground_L - 2 * TABLE_I.L * after["omega"]) < 1e-3  # the right wheel outside
 
 
 @pytest.mark.parametrize("height_A", [0.0, TABLE_I.R])
@@ -95,9 +97,9 @@ def test_tip_acceleration(height_A):
     lifts and the base tilts back (MuJoCo against the angular-momentum bound)."""
     tilts = []
     for fraction in (0.9, 1.1):
-        a = fraction * cm.tip_acceleration(TABLE_I, height_A)
+        a = fraction * mjcf.tip_acceleration(TABLE_I, height_A)
         tau = a * (TABLE_I.m * TABLE_I.R**2 + 2 * TABLE_I.I_w) / (2 * TABLE_I.R)  # (10), straight
-        robot = cm.Robot(TABLE_I, cm.ContactSettings(height_A=height_A))
+        robot = cm.Robot(TABLE_I, mjcf.ContactSettings(height_A=height_A))
         robot.step(tau, tau, 0.05)
         tilts.append(robot.tilt())
     assert tilts[0] < 1e-5 and tilts[1] > 1e-3, tilts
@@ -105,8 +107,8 @@ def test_tip_acceleration(height_A):
 
 def test_mujoco_carries_the_static_loads():
     """At rest, MuJoCo's wheel loads are wheel_loads' (tests/test_mjcf.py holds the formula)."""
-    wheel, _ = cm.wheel_loads(TABLE_I, cm.ContactSettings(caster_ahead=0.2))
-    robot = cm.Robot(TABLE_I, cm.ContactSettings(caster_ahead=0.2))
+    wheel, _ = mjcf.wheel_loads(TABLE_I, mjcf.ContactSettings(caster_ahead=0.2))
+    robot = cm.Robot(TABLE_I, mjcf.ContactSettings(caster_ahead=0.2))
     loads = [n for n, _ in robot.wheel_forces()]
     assert np.allclose(loads, wheel, rtol=1e-4), loads
 
@@ -122,17 +124,8 @@ def test_unstable_simulation_is_an_error(tmp_path, monkeypatch):
     """MuJoCo resets a diverging simulation and goes on; here that is an error."""
     monkeypatch.chdir(tmp_path)  # MuJoCo logs its warning to MUJOCO_LOG.TXT in the working folder
     robot = cm.Robot(TABLE_I)
-    with pytest.raises(cm.SimulationError, match="unstable"):
+    with pytest.raises(SimulationError, match="unstable"):
         robot.step(1e30, -1e30, 0.01)
-
-
-def test_write_numbers(tmp_path):
-    path = tmp_path / "numbers.json"
-    cm.write_numbers({"b": {"value": 1.5, "unit": "s", "definition": "a time"}}, path)
-    assert json.loads(path.read_text()) == {"b": {"value": 1.5, "unit": "s", "definition": "a time"}}
-    assert [p.name for p in tmp_path.iterdir()] == ["numbers.json"]  # no temporary file left
-    with pytest.raises(ValueError, match="numbers"):
-        cm.write_numbers({"b": {"value": 1.5}}, path)
 
 
 def test_only_contact_model_imports_mujoco():
@@ -152,9 +145,9 @@ def test_coulomb_friction_rolls_below_the_limit_and_slides_at_mu_N():
     friction force mu N and normal loads near the static ones.  MuJoCo's own friction, pushed the
     same way, makes normal loads of many times the weight (the sliding wheel hops): the reason
     for the Coulomb model."""
-    settings = cm.ContactSettings(friction=0.8, time_constant=5e-4, timestep=2.5e-4)
+    settings = mjcf.ContactSettings(friction=0.8, time_constant=5e-4, timestep=2.5e-4)
     coulomb = settings.replace(coulomb_speed=1e-3)
-    wheel, _ = cm.wheel_loads(TABLE_I, coulomb)
+    wheel, _ = mjcf.wheel_loads(TABLE_I, coulomb)
     limit = 0.8 * wheel * TABLE_I.R
     robot = cm.Robot(TABLE_I, coulomb)
     robot.step(0.5 * limit, 0.5 * limit, 0.1)
@@ -179,13 +172,13 @@ def test_coulomb_friction_acts_on_the_slip_the_step_ends_with():
     creep no faster than the law allows (v_s F / (mu N), about 1e-5 m/s here).  Forces taken
     against the slip at the step's start configuration would leave a creep of h v omega
     (3 mm/s): the floor point moves along the wheel as the base turns."""
-    settings = cm.ContactSettings(friction=20.0, time_constant=2e-3, timestep=1e-3, coulomb_speed=1e-3)
+    settings = mjcf.ContactSettings(friction=20.0, time_constant=2e-3, timestep=1e-3, coulomb_speed=1e-3)
     robot = cm.Robot(TABLE_I, settings)
     creep = []
     for _ in range(1500):
         robot.step(0.3, 0.05, 1e-3)
         creep.append(max(abs(s - g) + abs(lat) for g, s, lat in robot.wheel_speeds()))
-    _, _, _, v, omega = robot.state()
+    v, omega = robot.state()["v"], robot.state()["omega"]
     assert v > 1.4 and omega > 1.6 and max(creep[100:]) < 2e-4, (v, omega, max(creep[100:]))
 
 
@@ -200,38 +193,25 @@ def test_without_mujoco_the_import_says_how_to_install():
     assert 'pip install "ddmr[contact]"' in out and f"pip install mujoco=={pin}" in out, out
 
 
-def test_extrapolated_and_stable_decimals():
-    """Richardson's first-order limit from each pair of resolutions; the decimals at which every
-    number within the spread prints the same."""
-    q = [1.0 + 0.4 * h for h in (1.0, 0.5, 0.25)]  # first order, limit 1
-    assert np.allclose(cm.extrapolated(q), [1.0, 1.0])
-    assert cm.stable_decimals([0.3871, 0.3874], 0.0003) == 2           # 0.3868..0.3877: "0.39"
-    assert cm.stable_decimals([0.3871, 0.3874], 0.004) == 1            # 0.3831..0.3914: "0.38" or "0.39"
-    assert cm.stable_decimals([0.44499, 0.44500], 2e-6) == 4           # "0.4450"
-    assert cm.stable_decimals([1.2], 0.0) == 6
-    assert cm.stable_decimals([0.4, 0.6], 0.0) is None                 # "0" vs "1"
-    with pytest.raises(ValueError, match="values"):
-        cm.extrapolated([1.0])
-    with pytest.raises(ValueError, match="spread"):
-        cm.stable_decimals([1.0], -1.0)
-
-
 def test_closed_loop_run_from_another_start(short_run):
-    """start = (pose0, velocity0) moves the MuJoCo robot's start, nothing else; a bad one is named."""
-    moved = cm.closed_loop_run(short_run, t_final=0.01,
-                               start=(np.add(short_run.settings["pose0"], (0.01, 0.0, 0.0)), short_run.settings["velocity0"]))
+    """start moves the MuJoCo robot's start, nothing else; a bad one is named."""
+    moved = cm.closed_loop_run(short_run, t_final=0.01, start=dataclasses.replace(
+        short_run.start, pose=np.add(short_run.start.pose, (0.01, 0.0, 0.0))))
     plain = cm.closed_loop_run(short_run, t_final=0.01)
     assert math.isclose(moved.sim.x[0] - plain.sim.x[0], 0.01, rel_tol=1e-9) and moved.sim.y[0] == plain.sim.y[0]
     assert np.array_equal(moved.sim.x_r, plain.sim.x_r)  # the same reference
-    with pytest.raises(ValueError, match="start pose0"):
+    assert moved.sim.start.pose[0] == plain.sim.start.pose[0] + 0.01 and plain.sim.start == short_run.start
+    with pytest.raises(TypeError, match="start must be a Start"):
         cm.closed_loop_run(short_run, t_final=0.01, start=((0.0, 0.0), (0.0, 0.0)))
+    with pytest.raises(ValueError, match="start.reference_pose must be like's"):
+        cm.closed_loop_run(short_run, t_final=0.01, start=Start(reference_pose=(0.0, 0.0, 0.0)))
 
 
 def test_a_run_until_a_time_is_the_run_stopped_there(short_run):
     """ContactRun.until(t) holds what a run with t_final = t holds: the same arrays, the same
     settling time and slip measures."""
-    settings = cm.ContactSettings(friction=0.8, time_constant=1e-3, timestep=5e-4, coulomb_speed=2e-3)
-    limit = cm.traction_limit(TABLE_I, 0.8)
+    settings = mjcf.ContactSettings(friction=0.8, time_constant=1e-3, timestep=5e-4, coulomb_speed=2e-3)
+    limit = mjcf.traction_limit(TABLE_I, 0.8)
     whole = cm.closed_loop_run(short_run, settings, torque_limit=limit)
     stopped = cm.closed_loop_run(short_run, settings, torque_limit=limit, t_final=0.3)
     cut = whole.until(0.3)

@@ -11,8 +11,9 @@ import pytest
 import sympy as sp
 
 from ddmr import TABLE_I, control, numeric
+from ddmr.codegen import LoopConfig
 from ddmr.control import phi_e, u1, u2, x_e, y_e
-from ddmr.symbols import d, k1, k2, k3, k4, omega, phi
+from ddmr.symbols import d, k1, k2, k3, k4, omega, phi, t
 
 GAINS_B = dataclasses.replace(TABLE_I, k1=1.5, k2=4.0, k3=7.0, k4=2.5)
 
@@ -84,7 +85,7 @@ def test_closed_loop_gives_28_along_the_motion(params):
 def test_printed_law_differs_by_v_r_for_v_r_dot_in_u1_only():
     states = random_states()
     corrected = scalar_outputs(numeric.control_law(TABLE_I), states)
-    printed = scalar_outputs(numeric.control_law(TABLE_I, law="printed"), states)
+    printed = scalar_outputs(numeric.control_law(TABLE_I, LoopConfig(law="printed")), states)
     vr, vrd, pe = states[8], states[10], corrected[4]
     np.testing.assert_allclose(printed[0] - corrected[0], (vr - vrd) * np.cos(pe), rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(printed[1:], corrected[1:], rtol=1e-12, atol=1e-12)
@@ -93,7 +94,7 @@ def test_printed_law_differs_by_v_r_for_v_r_dot_in_u1_only():
 
 def test_printed_error_pose_flips_the_sign_of_the_sin_term_in_y_e():
     states = random_states()
-    law = numeric.control_law(TABLE_I, error_pose="printed")
+    law = numeric.control_law(TABLE_I, LoopConfig(error_pose="printed"))
     expected = by_hand(states, TABLE_I, error_variant="printed")
     np.testing.assert_allclose(scalar_outputs(law, states), expected, rtol=1e-12, atol=1e-10)
     x, y, ph, xr, yr = states[[0, 1, 2, 5, 6]]
@@ -140,12 +141,20 @@ def test_control_law_is_built_once():
     (lambda: control.error_pose("typed"), "variant"),
     (lambda: control.error_dynamics("B"), "kinematics"),
     (lambda: control.acceleration_law("as printed"), "variant"),
-    (lambda: numeric.control_law("TABLE_I"), "params"),
-    (lambda: numeric.control_law(TABLE_I, law="paper"), "law"),
-    (lambda: numeric.control_law(TABLE_I, error_pose="rotated"), "error_pose"),
+    (lambda: LoopConfig(law="paper"), "law"),
+    (lambda: LoopConfig(error_pose="rotated"), "error_pose"),
     (lambda: numeric.control_law(TABLE_I, backend="jax"), "backend"),
-    (lambda: control.time_derivative(control.v.diff(control.t)), "expr"),
+    (lambda: control.time_derivative(control.v.diff(t)), "expr"),
 ])
 def test_bad_input_raises_value_error_naming_the_argument(call, name):
     with pytest.raises(ValueError, match=rf"^{name} must"):
+        call()
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: numeric.control_law("TABLE_I"), "params"),
+    (lambda: numeric.control_law(TABLE_I, ("printed", "corrected")), "loop"),
+])
+def test_an_argument_of_the_wrong_type_is_a_type_error_naming_it(call, name):
+    with pytest.raises(TypeError, match=rf"^{name} must be a "):
         call()

@@ -178,7 +178,7 @@ def test_symbolic_torque_law_uses_the_exported_inputs():
                                   dyn.multipliers, dyn.torque_law])
 @pytest.mark.parametrize("bad", ["B", 3, ["A"]])
 def test_bad_point_names_the_value(func, bad):
-    with pytest.raises(ValueError, match=re.escape(f"point must be 'A' or 'C', got {bad!r}")):
+    with pytest.raises(ValueError, match=re.escape(f"point must be one of ('A', 'C'), got {bad!r}")):
         func(bad)
 
 
@@ -187,5 +187,5 @@ def test_bad_backend_and_point_in_numeric_model():
         numeric.numeric_model(TABLE_I, "fortran")
     with pytest.raises(ValueError, match="got 'Q'"):
         numeric.numeric_model(TABLE_I, "math", "Q")
-    with pytest.raises(ValueError, match="params must be a RobotParameters, got"):
+    with pytest.raises(TypeError, match="params must be a RobotParameters"):
         numeric.numeric_model({"m_a": 10.0})

@@ -9,13 +9,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 
 from ddmr import figures  # noqa: E402
-from ddmr.simulation import simulate, simulate_sampled  # noqa: E402
+from ddmr.codegen import LoopConfig  # noqa: E402
+from ddmr.simulation import Sampling, simulate, simulate_sampled  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def runs():
-    return simulate(t_final=0.5), simulate(t_final=0.5, law="printed"), \
-        simulate_sampled(t_final=0.5, step=1e-2)
+    return simulate(t_final=0.5), simulate(t_final=0.5, loop=LoopConfig(law="printed")), \
+        simulate_sampled(t_final=0.5, sampling=Sampling(step=1e-2))
 
 
 def _check(fig, n_axes):
@@ -104,7 +105,7 @@ def every_figure():
     """Every figure of ddmr.figures, drawn from the main scenario over its full 10 s (the
     views' limits depend on the run), and closed afterwards: [(name, Figure)]."""
     sim = simulate()
-    named = {"main": sim, "printed (27)": simulate(law="printed")}
+    named = {"main": sim, "printed (27)": simulate(loop=LoopConfig(law="printed"))}
     drawn = [(name, draw(sim)) for name, draw in {**figures.MAIN_FIGURES,
                                                  **figures.TRANSIENT_FIGURES}.items()]
     drawn += [("readings_errors", figures.readings_errors(named, "a group", t_max=3.0)),

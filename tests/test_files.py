@@ -1,9 +1,12 @@
-"""ddmr.files.atomic_path, the one atomic writer (plotting, numeric's cache, animation and the
-tools use it): the old file or the new one, never half of one, and no temporary left behind."""
+"""ddmr.files.atomic_path, the one atomic writer (plotting, write_text, animation, the generator
+and the tools use it): the old file or the new one, never half of one, and no temporary left
+behind."""
+import json
 import os
 
 import pytest
 
+from ddmr import files
 from ddmr.files import atomic_path
 
 
@@ -73,3 +76,28 @@ def test_an_unwritable_folder_fails_before_the_block_runs(tmp_path):
     finally:
         folder.chmod(0o755)
     assert not ran
+
+
+def test_an_interrupted_text_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
+    path = files.write_text(tmp_path / "k.json", '{"a": 1}\n')
+
+    def interrupted(fd, *args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        files.write_text(path, '{"a": 2}\n')
+    assert json.loads(path.read_text()) == {"a": 1}
+    assert [p.name for p in tmp_path.iterdir()] == ["k.json"]
+
+
+def test_written_files_are_not_private(tmp_path):
+    # the temporary file behind an atomic write is created 0600; the file it becomes must not be
+    path = files.write_text(tmp_path / "k.json", "{}\n")
+    assert path.stat().st_mode & 0o044 == 0o044 & ~_umask()
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -2,6 +2,7 @@
 and bad input is refused."""
 import pytest
 
+from ddmr import formatting
 from ddmr.formatting import TIE_TOLERANCE, format_significant, round_significant
 
 
@@ -24,3 +25,14 @@ def test_values_away_from_a_tie_keep_their_figures():
 def test_format_significant_needs_a_digit():
     with pytest.raises(ValueError, match="digits"):
         format_significant(1.0, 0)
+
+
+def test_stable_decimals():
+    """The decimals at which every number within the spread prints the same."""
+    assert formatting.stable_decimals([0.3871, 0.3874], 0.0003) == 2      # 0.3868..0.3877: "0.39"
+    assert formatting.stable_decimals([0.3871, 0.3874], 0.004) == 1       # "0.38" or "0.39"
+    assert formatting.stable_decimals([0.44499, 0.44500], 2e-6) == 4      # "0.4450"
+    assert formatting.stable_decimals([1.2], 0.0) == 6
+    assert formatting.stable_decimals([0.4, 0.6], 0.0) is None            # "0" vs "1"
+    with pytest.raises(ValueError, match="spread"):
+        formatting.stable_decimals([1.0], -1.0)

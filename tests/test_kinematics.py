@@ -89,7 +89,7 @@ def test_vectors():
                                   kin.base_velocity_map, kin.point_velocities])
 @pytest.mark.parametrize("bad", ["B", "a", "", "centre", None, ["A"]])
 def test_bad_point_names_the_value(func, bad):
-    with pytest.raises(ValueError, match=re.escape(f"point must be 'A' or 'C', got {bad!r}")):
+    with pytest.raises(ValueError, match=re.escape(f"point must be one of ('A', 'C'), got {bad!r}")):
         func(bad)
 
 

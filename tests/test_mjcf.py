@@ -29,8 +29,10 @@ def test_bad_settings(change, name):
 
 
 def test_bad_input():
-    with pytest.raises(ValueError, match="params"):
+    with pytest.raises(TypeError, match="params must be a RobotParameters"):
         mjcf.build_mjcf({"m_a": 10.0})
+    with pytest.raises(TypeError, match="settings must be a ContactSettings"):
+        mjcf.build_mjcf(TABLE_I, {"friction": 1.0})
     with pytest.raises(ValueError, match="caster_radius"):
         mjcf.build_mjcf(TABLE_I, mjcf.ContactSettings(caster_radius=0.05))
     with pytest.raises(ValueError, match="friction"):

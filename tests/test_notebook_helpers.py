@@ -37,7 +37,7 @@ def test_schematic_geometry_is_the_model_geometry():
 
 
 def test_schematic_refuses_bad_input():
-    with pytest.raises(ValueError, match="params"):
+    with pytest.raises(TypeError, match="params must be a RobotParameters"):
         schematic.geometry("Table I")
     with pytest.raises(ValueError, match="pose"):
         schematic.geometry(TABLE_I, (0.0, float("nan"), 0.0))

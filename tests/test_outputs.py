@@ -77,16 +77,17 @@ def test_the_thresholds_sit_between_noise_and_a_change(published, tmp_path):
     assert changed > 4 * outputs.PIXEL_LIMIT, changed
 
 
-def test_figures_dir_follows_the_variable_then_the_checkout_then_the_notebook(tmp_path, monkeypatch):
+def test_figures_dir_follows_the_variable_then_the_working_directory(tmp_path, monkeypatch):
     monkeypatch.setenv(plotting.OUTPUT_VARIABLE, "~/elsewhere")
     assert plotting.figures_dir() == pathlib.Path("~/elsewhere").expanduser().resolve()
     monkeypatch.setenv(plotting.OUTPUT_VARIABLE, "relative")
     assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "relative"
+    monkeypatch.setenv(plotting.OUTPUT_VARIABLE, "  ")
+    assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "figures"
     monkeypatch.delenv(plotting.OUTPUT_VARIABLE)
-    assert plotting.figures_dir(cwd=ROOT / "reproduce") == ROOT / "figures"
     assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "figures"   # next to a copied notebook
-    with pytest.raises(RuntimeError, match="not inside a checkout"):
-        plotting.checkout_figures_dir(cwd=tmp_path)
+    # the library looks for no checkout: its runner says where its figures/ is
+    assert plotting.figures_dir(cwd=ROOT / "reproduce") == ROOT / "reproduce" / "figures"
 
 
 @pytest.mark.slow
@@ -98,10 +99,10 @@ def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     nb = nbformat.read(ROOT / "reproduce" / "01_main_scenario.ipynb", as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code"]
     nb.cells = [code[0], nbformat.v4.new_code_cell(
-        "from ddmr import figures\nfrom ddmr.plotting import save_figure, write_text\n"
-        "from ddmr.simulation import simulate\n"
+        "from ddmr import figures\nfrom ddmr.files import write_text\n"
+        "from ddmr.plotting import figures_dir, save_figure\nfrom ddmr.simulation import simulate\n"
         "save_figure(figures.MAIN_FIGURES['fig3_path'](simulate(t_final=3)), 'fig3_path')\n"
-        "write_text(FIGURES_DIR / 'key_numbers.json', '{}')")]
+        "write_text(figures_dir() / 'key_numbers.json', '{}')")]
     copy = tmp_path / "copy.ipynb"
     nbformat.write(nb, copy)
     before = {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()}

@@ -1,8 +1,6 @@
 """Figures are saved byte-identically, with no dates or software stamps; an interrupted write leaves
 the old file whole."""
 import hashlib
-import json
-import os
 
 import matplotlib
 
@@ -69,28 +67,3 @@ def test_an_interrupted_figure_write_leaves_the_old_file_whole(tmp_path, monkeyp
     assert [p.read_bytes() for p in old] == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png", "f.svg"]   # no temporary left
     plt.close(fig)
-
-
-def test_an_interrupted_text_write_leaves_the_old_file_whole(tmp_path, monkeypatch):
-    path = plotting.write_text(tmp_path / "k.json", '{"a": 1}\n')
-
-    def interrupted(fd, *args, **kwargs):
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(os, "replace", interrupted)
-    with pytest.raises(KeyboardInterrupt):
-        plotting.write_text(path, '{"a": 2}\n')
-    assert json.loads(path.read_text()) == {"a": 1}
-    assert [p.name for p in tmp_path.iterdir()] == ["k.json"]
-
-
-def test_written_files_are_not_private(tmp_path):
-    # the temporary file behind an atomic write is created 0600; the file it becomes must not be
-    path = plotting.write_text(tmp_path / "k.json", "{}\n")
-    assert path.stat().st_mode & 0o044 == 0o044 & ~_umask()
-
-
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

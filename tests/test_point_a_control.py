@@ -13,7 +13,10 @@ import pytest
 import sympy as sp
 
 from ddmr import TABLE_I, control, numeric, point_a_control as pac
-from ddmr.symbols import d, k1, k3, k4, phi
+from ddmr.codegen import LoopConfig
+from ddmr.symbols import d, k1, k3, k4, phi, t
+
+POINT_A = LoopConfig(law="point_A")
 
 OTHER = dataclasses.replace(TABLE_I, d=0.07, k1=2.0, k3=6.0, k4=3.0)
 
@@ -51,10 +54,10 @@ def by_hand(s, p):
 def test_law_equals_the_law_written_by_hand(params):
     states = random_states()
     expected = by_hand(states, params)
-    scalar = numeric.control_law(params, "point_A")
+    scalar = numeric.control_law(params, POINT_A)
     got = np.array([scalar(*column) for column in states.T]).T
     np.testing.assert_allclose(got, expected, rtol=1e-11, atol=1e-9)
-    arrays = np.array(numeric.control_law(params, "point_A", backend="numpy")(*states))
+    arrays = np.array(numeric.control_law(params, POINT_A, backend="numpy")(*states))
     np.testing.assert_allclose(arrays, expected, rtol=1e-11, atol=1e-9)
 
 
@@ -78,16 +81,16 @@ def test_internal_dynamics_of_the_heading():
 
 
 def test_time_derivative_refuses_unknown_functions():
-    f = sp.Function("f")(pac.t)
+    f = sp.Function("f")(t)
     with pytest.raises(ValueError, match="expr"):
         pac.time_derivative(f)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    (dict(params="table"), "params"),
-    (dict(params=dataclasses.replace(TABLE_I, d=0.0)), "d"),
-    (dict(params=TABLE_I, backend="torch"), "backend"),
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(params="table"), TypeError, "params must be a RobotParameters"),
+    (dict(params=dataclasses.replace(TABLE_I, d=0.0)), ValueError, r"d \(the point-A law needs d > 0"),
+    (dict(params=TABLE_I, backend="torch"), ValueError, "backend"),
 ])
-def test_bad_input(kwargs, message):
-    with pytest.raises(ValueError, match=message):
-        numeric.control_law(law="point_A", **kwargs)
+def test_bad_input(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        numeric.control_law(loop=POINT_A, **kwargs)

@@ -10,10 +10,11 @@ import re
 import numpy as np
 import pytest
 
-from ddmr import paper
+from ddmr import paper, summary
 from ddmr import reproduction as rp
-from ddmr.reproduction import key_numbers
-from ddmr.simulation import simulate
+from ddmr.scenario import Start
+from ddmr.simulation import Solver, simulate
+from ddmr.summary import key_numbers
 
 
 def test_quotes_parse_as_printed():
@@ -64,7 +65,7 @@ def test_tolerance_interval_brackets_the_time(main):
 
 @pytest.mark.slow
 def test_main_scenario_matches_everything_and_equal_headings_does_not(main):
-    runs = {"main": main, "equal_headings": simulate(reference_pose0=(0.0, 0.0, 0.0))}
+    runs = {"main": main, "equal_headings": simulate(start=Start(reference_pose=(0.0, 0.0, 0.0)))}
     scores = rp.score_readings(runs)
     assert scores["main"].matched == scores["main"].total == 10
     assert "tau_L_start" in scores["equal_headings"].failed()
@@ -72,7 +73,7 @@ def test_main_scenario_matches_everything_and_equal_headings_does_not(main):
 
 
 def test_shapes_fail_when_the_right_torque_starts_high():
-    old = simulate(t_final=1.0, reference_pose0=(0.0, 0.0, 0.0))
+    old = simulate(t_final=1.0, start=Start(reference_pose=(0.0, 0.0, 0.0)))
     shapes = rp.torque_shapes(old)
     assert not shapes["tau_R_rises_to_peak"][0] and shapes["tau_L_falls_from_start"][0]
 
@@ -95,16 +96,16 @@ def test_run_readings_rejects_unknown_names():
 # --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_key_numbers_of_a_loose_run_say_so():
-    loose = simulate(t_final=1.0, rtol=1e-4, atol=1e-7)
+    loose = simulate(t_final=1.0, solver=Solver(rtol=1e-4, atol=1e-7))
     with pytest.warns(UserWarning, match="looser than the main scenario"):
         key_numbers(loose)
 
 
-@pytest.mark.parametrize("key", list(rp.KEY_DEFINITIONS))
+@pytest.mark.parametrize("key", list(summary.KEY_DEFINITIONS))
 def test_paper_text_states_each_quoted_value_with_its_unit(key):
     # The key-numbers list of reproduce/01 prints paper_text() beside each value: it must quote
     # what Sec. V quotes (every value, with the key's unit) and nothing where Sec. V is silent.
-    text, value = rp.paper_text(key), rp.paper_value(key)
+    text, value = summary.paper_text(key), summary.paper_value(key)
     assert (text is None) == (value is None), key
     if value is None:
         return
@@ -112,4 +113,4 @@ def test_paper_text_states_each_quoted_value_with_its_unit(key):
     numbers = [float(n) for n in re.findall(r"-?\d+(?:\.\d+)?", outside_notes)]
     quoted = value if isinstance(value, list) else [value]
     assert all(any(math.isclose(q, n) for n in numbers) for q in quoted), (key, text, quoted)
-    assert rp.KEY_DEFINITIONS[key][0] in text, (key, text)
+    assert summary.KEY_DEFINITIONS[key][0] in text, (key, text)

@@ -16,8 +16,10 @@ from ddmr.formatting import round_significant
 from ddmr.metrics import signed_extreme
 from ddmr.paper import PAPER_QUOTES
 from ddmr.reproduction import key_numbers
-from ddmr.scenario import paper_reference
-from ddmr.simulation import SimulationError, evaluate, simulate, simulate_sampled
+from ddmr.codegen import LoopConfig
+from ddmr.layout import SIGNAL_NAMES, STATE_NAMES, SimulationError
+from ddmr.scenario import Start, paper_reference
+from ddmr.simulation import Sampling, Solver, evaluate, simulate, simulate_sampled
 
 
 @pytest.fixture(scope="module")
@@ -39,13 +41,19 @@ def test_bad_horizon(t_final):
 
 
 @pytest.mark.parametrize("argument, value", [
-    ("pose0", (0.0, math.nan, 0.0)), ("pose0", (0.0, 0.0)), ("pose0", (0.0, 0.0, math.inf)),
-    ("velocity0", (math.inf, 0.0)), ("velocity0", (1.0, 2.0, 3.0)), ("velocity0", None),
-    ("reference_pose0", (math.nan, 0.0, 0.0)),
+    ("pose", (0.0, math.nan, 0.0)), ("pose", (0.0, 0.0)), ("pose", (0.0, 0.0, math.inf)),
+    ("velocity", (math.inf, 0.0)), ("velocity", (1.0, 2.0, 3.0)), ("velocity", None),
+    ("reference_pose", (math.nan, 0.0, 0.0)), ("velocity", ("1", 0.0)),
 ])
-def test_bad_initial_state(argument, value):
-    with pytest.raises(ValueError, match=argument):
-        simulate(t_final=0.1, **{argument: value})
+def test_bad_start_is_refused_naming_its_field(argument, value):
+    with pytest.raises(ValueError, match=rf"^{argument}\b"):
+        Start(**{argument: value})
+
+
+@pytest.mark.parametrize("run", [simulate, simulate_sampled])
+def test_one_run_refuses_a_start_over_many_runs(run):
+    with pytest.raises(ValueError, match=r"start must hold one run's numbers, got arrays over 2"):
+        run(t_final=0.1, start=Start(pose=([0.0, 0.1], 0.0, 0.0)))
 
 
 @pytest.mark.parametrize("reference", [
@@ -60,19 +68,46 @@ def test_bad_reference(reference):
         simulate(t_final=0.1, reference=reference)
 
 
-@pytest.mark.parametrize("argument, value", [
-    ("plant_point", "B"), ("law", "typo"), ("error_pose", "rotated"), ("rtol", 0.0), ("atol", -1.0),
-    ("max_step", 0.0), ("params", {"k1": 5}), ("t_eval", [0.0, 2.0, 1.0]),
+@pytest.mark.parametrize("make, argument", [
+    (lambda: LoopConfig(plant_point="B"), "plant_point"), (lambda: LoopConfig(law="typo"), "law"),
+    (lambda: LoopConfig(error_pose="rotated"), "error_pose"),
+    (lambda: LoopConfig(law="point_A", error_pose="printed"), "error_pose"),
+    (lambda: Solver(rtol=0.0), "rtol"), (lambda: Solver(atol=-1.0), "atol"),
+    (lambda: Solver(max_step=0.0), "max_step"), (lambda: Solver(method="Euler"), "method"),
+    (lambda: Solver(max_rhs=0), "max_rhs"), (lambda: Solver(state_limit=math.nan), "state_limit"),
+    (lambda: simulate(t_final=1.0, t_eval=[0.0, 2.0, 1.0]), "t_eval"),
 ])
-def test_bad_options(argument, value):
-    with pytest.raises(ValueError, match=argument):
-        simulate(t_final=1.0, **{argument: value})
+def test_bad_options(make, argument):
+    with pytest.raises(ValueError, match=rf"^{argument} must"):
+        make()
 
 
-@pytest.mark.parametrize("argument, value", [("step", 0.0), ("step", 0.3), ("derivative", "forward")])
-def test_bad_sampled_options(argument, value):
-    with pytest.raises(ValueError, match=argument):
-        simulate_sampled(t_final=1.0, **{argument: value})
+@pytest.mark.parametrize("argument, value", [
+    ("params", {"k1": 5}), ("start", ((0.0, 0.0, 0.0), (0.0, 0.0))), ("loop", "printed"),
+    ("solver", {"rtol": 1e-8}),
+])
+def test_an_option_of_the_wrong_type_is_a_type_error_naming_it(argument, value):
+    kwargs = {"params": value} if argument == "params" else {argument: value}
+    with pytest.raises(TypeError, match=rf"^{argument} must be a "):
+        simulate(t_final=1.0, **kwargs)
+
+
+@pytest.mark.parametrize("make, argument", [
+    (lambda: Sampling(step=0.0), "step"), (lambda: Sampling(derivative="forward"), "derivative"),
+    (lambda: simulate_sampled(t_final=1.0, sampling=Sampling(step=0.3)), "step"),
+    (lambda: Sampling(plant_step=-1.0), "plant_step"),
+])
+def test_bad_sampled_options(make, argument):
+    with pytest.raises(ValueError, match=rf"^{argument} must"):
+        make()
+
+
+def test_simulate_takes_a_handful_of_named_parameters_and_the_common_calls_work():
+    import inspect
+    for run in (simulate, simulate_sampled, batch.simulate_batch):
+        parameters = inspect.signature(run).parameters.values()
+        assert len(parameters) <= 9 and all(p.kind is not p.VAR_KEYWORD for p in parameters)
+    assert simulate(TABLE_I, t_final=0.1).tau_L[0] == simulate(t_final=0.1).tau_L[0]
 
 
 # --- blow-up -----------------------------------------------------------------------------------
@@ -96,13 +131,13 @@ def test_reference_turning_non_finite_mid_run():
 def test_sampled_reference_turning_non_finite():
     late_nan = lambda t: (2.0, 2.0 if t < 0.5 else math.nan, 0.0, 0.0)  # noqa: E731
     with pytest.raises(SimulationError, match=r"at t = 0\.5 s: .*(reference returned|phi_r = nan)"):
-        simulate_sampled(reference=late_nan, t_final=1.0, step=1e-2)
+        simulate_sampled(reference=late_nan, t_final=1.0, sampling=Sampling(step=1e-2))
 
 
 def test_sampled_blow_up_names_time_and_state():
     exploding = lambda t: (2.0 * math.exp(20 * t), 2.0, 40.0 * math.exp(20 * t), 0.0)  # noqa: E731
     with pytest.raises(SimulationError, match=r"at t = \d.*largest state"):
-        simulate_sampled(reference=exploding, t_final=2.0, step=1e-2)
+        simulate_sampled(reference=exploding, t_final=2.0, sampling=Sampling(step=1e-2))
 
 
 # --- the closed loop ---------------------------------------------------------------------------
@@ -112,7 +147,7 @@ def test_start_at_rest_matches_hand_evaluation():
     gives u = ((k1 + k3) v_r, (k2 + k4) omega_r + omega_r'), and (10) at rest gives
     tau_R + tau_L = R (m + 2 I_w / R^2) u1, tau_R - tau_L = (R / L) (I_C + 2 I_w L^2 / R^2) u2
     (evaluated here by hand, not by ddmr)."""
-    main = simulate(t_final=0.01, reference_pose0=(0.0, 0.0, 0.0))
+    main = simulate(t_final=0.01, start=Start(reference_pose=(0.0, 0.0, 0.0)))
     p = TABLE_I
     v_r, omega_r, _, omega_r_dot = paper_reference(0.0)
     u1, u2 = (p.k1 + p.k3) * v_r, (p.k2 + p.k4) * omega_r + omega_r_dot
@@ -140,12 +175,11 @@ def test_lyapunov_V2_never_increases(main):
 
 
 def test_a_run_until_a_time_is_cut_there(short):
-    sampled = simulate_sampled(t_final=1.0, step=1e-3)   # t = k * step: 0.25 is reached
+    sampled = simulate_sampled(t_final=1.0)   # t = k * step: 0.25 is reached
     assert sampled.samples_until(0.25) == 251 and short.samples_until(0.25) == 251
     cut = short.until(0.25)
     assert cut.t[-1] == 0.25 and cut.settings["t_final"] == 0.25 and short.settings["t_final"] == 1.0
-    assert all(len(getattr(cut, name)) == 251 for name in sim_module.STATE_NAMES
-               + sim_module.SIGNAL_NAMES)
+    assert all(len(getattr(cut, name)) == 251 for name in STATE_NAMES + SIGNAL_NAMES)
     assert np.array_equal(cut.tau_R, short.tau_R[:251]) and cut.params is short.params
     assert short.until(5.0).t.size == short.t.size   # beyond the end: the whole run
     with pytest.raises(ValueError, match="t_end must cover at least two times"):
@@ -174,7 +208,7 @@ def test_unicycle_kinematics_and_reference(short):
 
 
 def test_point_A_plant_moves_A(short):
-    a = simulate(t_final=1.0, plant_point="A")
+    a = simulate(t_final=1.0, loop=LoopConfig(plant_point="A"))
     x_dot = np.gradient(a.x, a.t, edge_order=2)
     expected = a.v * np.cos(a.phi) - TABLE_I.d * a.omega * np.sin(a.phi)   # the paper's (6)
     assert np.max(np.abs(x_dot - expected)[2:-2]) < 1e-4
@@ -209,7 +243,7 @@ def test_finite_difference_law_gives_27_with_exact_rates(variant):
 
 
 def test_sampled_exact_approaches_continuous(main):
-    sampled = simulate_sampled(step=1e-3, derivative="exact", t_final=2.0)
+    sampled = simulate_sampled(t_final=2.0, sampling=Sampling(step=1e-3, derivative="exact"))
     on_grid = np.searchsorted(main.t, sampled.t)
     assert np.allclose(main.t[on_grid], sampled.t)
     assert np.max(np.abs(sampled.x_e - main.x_e[on_grid])) < 2e-3
@@ -253,13 +287,12 @@ def test_signed_extreme_window_and_sign():
 @pytest.mark.slow
 def test_simulate_other_methods_and_solver_steps():
     ref = simulate(t_final=1.0)
-    radau = simulate(t_final=1.0, method="Radau")
+    radau = simulate(t_final=1.0, solver=Solver(method="Radau"))
     assert np.max(np.abs(radau.x_e - ref.x_e)) < 1e-8
-    steps = simulate(t_final=1.0, method="RK45", rtol=1e-3, atol=1e-6, max_step=0.2, t_eval="steps")
+    steps = simulate(t_final=1.0, t_eval="steps",
+                     solver=Solver(method="RK45", rtol=1e-3, atol=1e-6, max_step=0.2))
     assert steps.solution is None and steps.settings["kind"] == "steps"
     assert 3 < len(steps.t) < 100 and steps.t[-1] == 1.0
-    with pytest.raises(ValueError, match="method"):
-        simulate(t_final=1.0, method="Euler")
 
 
 def test_virtual_controls_follow_20(short):
@@ -301,7 +334,7 @@ def test_the_numeric_layer_equals_the_symbolic_modules():
             S = sp.lambdify(kinematics.phi, sp.Matrix(kinematics.velocity_map(plant_point))
                             .xreplace(substitutions(params)), "numpy")
             for law in ("corrected", "printed"):
-                functions = numeric.loop_functions(law, "corrected", plant_point, "math")
+                functions = numeric.loop_functions(LoopConfig(law, "corrected", plant_point), "math")
                 arguments = functions.arguments(params)
                 symbolic_law = _symbolic.law(params, variant=law)
                 for _ in range(10):
@@ -325,13 +358,13 @@ def test_main_scenario_gives_the_torques_sec_v_quotes(main):
     assert main.tau_L[0] == pytest.approx(tau_L0, rel=1e-3)
     i = int(np.argmax(main.tau_R[main.t <= 0.5]))
     assert main.t[i] == pytest.approx(0.1, abs=2e-3) and main.tau_R[i] == pytest.approx(tau_R01, rel=1e-3)
-    old = simulate(t_final=0.2, reference_pose0=(0.0, 0.0, 0.0))
+    old = simulate(t_final=0.2, start=Start(reference_pose=(0.0, 0.0, 0.0)))
     assert abs(old.tau_L[0] - tau_L0) > 1.0
 
 # --- bad input, interruptions, odd installs -----------------------------------------------------
 
 def test_a_heading_offset_of_two_pi_changes_no_metric(main):
-    turned = simulate(pose0=(0.0, 0.0, 2 * math.pi))
+    turned = simulate(start=Start(pose=(0.0, 0.0, 2 * math.pi)))
     assert np.max(np.abs(turned.x - main.x)) < 1e-8             # the same motion
     ours, base = key_numbers(turned), key_numbers(main)
     for key in ("settle_time", "max_abs_phi_e", "extreme_phi_e", "settle_time_5mm"):
@@ -341,14 +374,14 @@ def test_a_heading_offset_of_two_pi_changes_no_metric(main):
 
 def test_a_reverse_reference_that_ends_two_pi_off_settles():
     reverse = lambda t: (-2.0, 2.0 + math.sin(t), 0.0, math.cos(t))  # noqa: E731
-    run = simulate(reference=reverse, reference_pose0=(0.0, 0.0, math.pi))   # ends at phi_r - phi = 2 pi
+    run = simulate(reference=reverse, start=Start(reference_pose=(0.0, 0.0, math.pi)))  # ends 2 pi off
     assert key_numbers(run)["settle_time"]["value"] is not None
     assert abs(math.remainder(run.phi_r[-1] - run.phi[-1], 2 * math.pi)) < 1e-6
 
 
 @pytest.mark.slow
 def test_the_finite_difference_law_is_not_fooled_by_the_wrap():
-    turned = sim_module.simulate_sampled(t_final=2.0, pose0=(0.0, 0.0, 2 * math.pi))
+    turned = sim_module.simulate_sampled(t_final=2.0, start=Start(pose=(0.0, 0.0, 2 * math.pi)))
     base = sim_module.simulate_sampled(t_final=2.0)
     assert np.max(np.abs(turned.tau_L - base.tau_L)) < 1e-6
 
@@ -356,7 +389,7 @@ def test_the_finite_difference_law_is_not_fooled_by_the_wrap():
 @pytest.mark.parametrize("rtol, atol", [(10.0, 1e-12), (1e-2, 1e-12), (1e-10, 1e-3), (1e-16, 1e-12)])
 def test_tolerances_outside_the_supported_range_are_refused(rtol, atol):
     with pytest.raises(ValueError, match="rtol|atol"):
-        simulate(t_final=0.1, rtol=rtol, atol=atol)
+        Solver(rtol=rtol, atol=atol)
 
 
 @pytest.mark.parametrize("times", [[20.0], [-0.1], [0.5, math.nan]])
@@ -371,7 +404,7 @@ def test_stiff_gains_stop_with_a_bound_on_the_work():
     assert sim_module.MAX_RHS <= 10**6        # the default bound: a few seconds of work
     start = time.perf_counter()
     with pytest.raises(SimulationError, match="MAX_RHS = 20000 .*right-hand side.*stiff"):
-        simulate(stiff, t_final=10.0, max_rhs=20_000)
+        simulate(stiff, t_final=10.0, solver=Solver(max_rhs=20_000))
     assert time.perf_counter() - start < 30   # a bound on the work, not a hang (loaded CI: generous)
 
 
@@ -388,7 +421,7 @@ def test_a_reference_that_changes_shape_names_the_time():
     with pytest.raises(SimulationError, match=r"t = 1(\.\d+)? s.*3 values"):
         simulate(reference=reference, t_final=2.0)
     with pytest.raises(SimulationError, match=r"t = 1(\.\d+)? s.*3 values"):
-        sim_module.simulate_sampled(reference=reference, t_final=2.0, step=1e-2)
+        sim_module.simulate_sampled(reference=reference, t_final=2.0, sampling=Sampling(step=1e-2))
 
 
 def test_a_tiny_horizon_still_ends_at_t_final():
@@ -441,7 +474,7 @@ def test_the_wheel_condition_is_the_ratio_of_the_inertias_at_the_wheels():
     # inertia for driving m + 2 I_w / R^2, for turning (I_C + 2 I_w L^2 / R^2) / L^2 (the
     # denominators of (10)), here typed from the model, not from ddmr.numeric
     from ddmr import numeric
-    functions = numeric.loop_functions("corrected", "corrected", "C", "math")
+    functions = numeric.loop_functions(LoopConfig(), "math")
     for p in (TABLE_I, dataclasses.replace(TABLE_I, L=0.5, d=0.0, I_a=0.01)):
         nu = functions.arguments(p).nu
         turning = (p.I_C + 2 * p.I_w * p.L**2 / p.R**2) / p.L**2
@@ -459,19 +492,20 @@ def test_parameters_whose_model_coefficients_overflow_are_refused():
         simulate(params, t_final=1.0)
 
 
-@pytest.mark.parametrize("start", [{"state_limit": 1e-300}, {"pose0": (2e6, 0.0, 0.0)}])
-@pytest.mark.parametrize("run", [simulate, simulate_sampled])
-def test_a_start_beyond_the_state_limit_is_refused(run, start):
+@pytest.mark.parametrize("state_limit, start", [(1e-300, Start()), (1e6, Start(pose=(2e6, 0.0, 0.0)))])
+@pytest.mark.parametrize("run, options", [(simulate, "solver"), (simulate_sampled, "sampling")])
+def test_a_start_beyond_the_state_limit_is_refused(run, options, state_limit, start):
     # before: simulate() returned normally (its event fires only on crossing the limit), or ended
     # after 36 s in the MAX_RHS error blaming the gains
+    record = {"solver": Solver, "sampling": Sampling}[options](state_limit=state_limit)
     with pytest.raises(ValueError, match=r"initial state exceeds state_limit = .*: (phi_r = -1|x = 2e\+06)"):
-        run(t_final=1.0, **start)
+        run(t_final=1.0, start=start, **{options: record})
 
 
 @pytest.mark.slow
 def test_too_much_work_from_the_state_does_not_blame_the_gains():
     with pytest.raises(SimulationError, match=r"MAX_RHS = 20000 .*not the gains but the state") as error:
-        simulate(pose0=(2e6, 0.0, 0.0), state_limit=1e12, max_rhs=20_000)
+        simulate(start=Start(pose=(2e6, 0.0, 0.0)), solver=Solver(state_limit=1e12, max_rhs=20_000))
     assert "largest state v = " in str(error.value) and "smaller gains" not in str(error.value)
 
 

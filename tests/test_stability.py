@@ -7,10 +7,10 @@ import pytest
 import scipy.linalg
 import sympy as sp
 
-from ddmr import TABLE_I, control, numeric, stability
-from ddmr.checks import PERTURBATION
-from ddmr.reproduction import FLOQUET_DEFINITIONS, floquet_key_numbers
+from ddmr import TABLE_I, control, layout, numeric, stability
+from ddmr.scenario import Start
 from ddmr.simulation import simulate
+from ddmr.summary import FLOQUET_DEFINITIONS, floquet_key_numbers
 from ddmr.symbols import k1, k2, k3, k4
 
 GAINS = (TABLE_I.k1, TABLE_I.k2, TABLE_I.k3, TABLE_I.k4)
@@ -92,16 +92,19 @@ def test_the_nonlinear_flow_gives_the_same_largest_multiplier():
     assert differences.spectral_radius == pytest.approx(variational.spectral_radius, rel=1e-5)
 
 
-def test_a_perturbed_start_changes_the_radius_by_no_more_than_its_size(monkeypatch):
+def test_a_perturbed_start_changes_the_radius_by_no_more_than_its_size():
     plain = stability.monodromy().spectral_radius
-    monkeypatch.setenv(PERTURBATION, "1e-12")
-    assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-10)
+    layout.perturb_starts(1e-12)
+    try:
+        assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-10)
+    finally:
+        layout.perturb_starts(0)
 
 
 def test_error_start_gives_the_errors_asked_for():
     errors = (0.1, -0.2, 0.3, 0.05, -0.04)
     pose0, velocity0 = stability.error_start(errors)
-    run = simulate(pose0=pose0, velocity0=velocity0, t_final=0.01)
+    run = simulate(start=Start(pose0, velocity0), t_final=0.01)
     found = [run.x_e[0], run.y_e[0], run.phi_e[0], run.e4[0], run.e5[0]]
     assert np.allclose(found, errors, atol=1e-12)
 
@@ -109,7 +112,6 @@ def test_error_start_gives_the_errors_asked_for():
 @pytest.mark.parametrize("call, message", [
     (lambda: stability.monodromy(period=3.0), "must have the period 3 s"),
     (lambda: stability.monodromy(period=-1.0), "period must be > 0, got -1.0"),
-    (lambda: stability.monodromy(params="Table I"), "params must be a RobotParameters"),
     (lambda: stability.monodromy(rtol=1e-20), "rtol must lie in"),
     (lambda: stability.monodromy(t0=math.nan), "t0 must be finite, got nan"),
     (lambda: stability.monodromy(t0=True), "t0 must be a real number, got True"),
@@ -120,6 +122,11 @@ def test_error_start_gives_the_errors_asked_for():
 def test_bad_input_is_refused_by_name(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_a_robot_of_the_wrong_type_is_a_type_error():
+    with pytest.raises(TypeError, match="params must be a RobotParameters"):
+        stability.monodromy(params="Table I")
 
 
 def test_floquet_key_numbers_have_the_form_of_the_key_numbers():

@@ -2,13 +2,15 @@
 
 Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]
 
-Each notebook runs with its own folder as the working directory.  What is
+Each notebook runs with its own folder as the working directory, and writes its figures, tables
+and JSON to this checkout's figures/ ($DDMR_FIGURES_DIR, unless it is set already).  What is
 written back carries no timing metadata, execution counts 1..N, and one
 kernelspec, so that running twice gives identical bytes.  It is written to a
 temporary file beside the notebook and renamed into place, so an interrupt
 never leaves half a notebook; a notebook whose cell fails is left as it was.
 """
 import json
+import os
 import pathlib
 import sys
 import time
@@ -19,6 +21,8 @@ from nbclient.exceptions import CellExecutionError
 
 from ddmr.files import atomic_path
 
+#: The checkout's figures/, where the notebooks it runs write (ddmr.plotting.figures_dir).
+FIGURES = pathlib.Path(__file__).resolve().parent.parent / "figures"
 KERNELSPEC = {"display_name": "Python 3 (ipykernel)", "language": "python", "name": "python3"}
 
 
@@ -104,6 +108,8 @@ def run(path: pathlib.Path, timeout: int = 600) -> float:
 def main(argv):
     if not argv:
         sys.exit(__doc__)
+    if not os.environ.get("DDMR_FIGURES_DIR", "").strip():   # the kernels inherit it
+        os.environ["DDMR_FIGURES_DIR"] = str(FIGURES)
     for name in argv:  # the order given (the Makefile gives name order per folder)
         path = pathlib.Path(name)
         try:

@@ -1,0 +1,950 @@
+"""The closed loop's generated functions: written by `python -m ddmr.codegen` (make
+generate) from the sources SOURCES hash to SOURCE_HASH; do not edit.  ddmr.codegen
+uses them while those sources are unchanged, else builds the same functions in
+memory."""
+import math
+import numpy
+
+__all__ = [
+    'SOURCE_HASH',
+    'SOURCES',
+    'stage_corrected_corrected_C_math',
+    'field_corrected_corrected_C_math',
+    'fd_law_corrected_math',
+    'rates_C_math',
+    'torques_math',
+    'nu_dot_math',
+    'reference_rates_math',
+    'torque_coefficients_math',
+    'dynamics_coefficients_math',
+    'stage_corrected_corrected_A_math',
+    'field_corrected_corrected_A_math',
+    'rates_A_math',
+    'stage_corrected_printed_C_math',
+    'field_corrected_printed_C_math',
+    'stage_corrected_printed_A_math',
+    'field_corrected_printed_A_math',
+    'stage_printed_corrected_C_math',
+    'field_printed_corrected_C_math',
+    'fd_law_printed_math',
+    'stage_printed_corrected_A_math',
+    'field_printed_corrected_A_math',
+    'stage_printed_printed_C_math',
+    'field_printed_printed_C_math',
+    'stage_printed_printed_A_math',
+    'field_printed_printed_A_math',
+    'stage_point_A_corrected_C_math',
+    'stage_point_A_corrected_A_math',
+    'stage_corrected_corrected_C_numpy',
+    'rates_C_numpy',
+    'torques_numpy',
+    'nu_dot_numpy',
+    'reference_rates_numpy',
+    'torque_coefficients_numpy',
+    'dynamics_coefficients_numpy',
+    'linearised_loop_numpy',
+    'stage_corrected_corrected_A_numpy',
+    'rates_A_numpy',
+    'stage_corrected_printed_C_numpy',
+    'stage_corrected_printed_A_numpy',
+    'stage_printed_corrected_C_numpy',
+    'stage_printed_corrected_A_numpy',
+    'stage_printed_printed_C_numpy',
+    'stage_printed_printed_A_numpy',
+    'stage_point_A_corrected_C_numpy',
+    'stage_point_A_corrected_A_numpy',
+]
+
+SOURCE_HASH = 'b852bb26985220c53c21232fe2166498'
+SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
+
+
+def stage_corrected_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = math.sin(phi_r)
+    x5 = math.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 - x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def field_corrected_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega**2
+    x3 = math.cos(phi_r)
+    x4 = math.sin(phi_r)
+    x5 = -x0*x4 + x1*x3
+    x6 = -x + x_r
+    x7 = -y + y_r
+    x8 = x0*x7 - x1*x6
+    x9 = x0*x6 + x1*x7
+    x10 = x0*x3 + x1*x4
+    x11 = -k2*k4*x5 - k2*omega*x10 + k2*omega_r*x10 - k4*omega + k4*omega_r + k4*v_r*x8 - omega*v_r*x9 + omega_r_dot - v_r**2*x5 + v_r_dot*x8 - x5
+    x12 = omega*v
+    x13 = v_r*x5
+    x14 = v_r*x10
+    x15 = c_tau0*(k1*k3*x9 + k1*omega*x8 - k1*v + k1*x14 - k3*v + k3*x14 - omega*x13 + omega_r*x13 + v_r_dot*x10 + x9) + c_tau3*x2
+    x16 = c_tau1*x11 + c_tau2*x12 + x15
+    x17 = c_tau4*x11 + c_tau5*x12 + x15
+    x18 = 1/plant_R
+    x19 = omega*plant_L*x18
+    return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def fd_law_corrected_math(x_e, y_e, phi_e, xdot_e, ydot_e, phidot_e, v, omega, v_r, omega_r, v_r_dot, omega_r_dot, k1, k2, k3, k4):
+    x0 = math.cos(phi_e)
+    x1 = math.sin(phi_e)
+    return (k1*k3*x_e + k1*xdot_e - k3*v + k3*v_r*x0 - phidot_e*v_r*x1 + v_r_dot*x0 + x_e, k2*k4*x1 + k2*phidot_e*x0 - k4*omega + k4*omega_r + k4*v_r*y_e + omega_r_dot + v_r*ydot_e + v_r_dot*y_e + x1,)
+
+
+def rates_C_math(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = 1/plant_R
+    x1 = omega*plant_L*x0
+    return (v*math.cos(phi), v*math.sin(phi), omega, v*x0 + x1, v*x0 - x1,)
+
+
+def torques_math(u1, u2, v, omega, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5):
+    x0 = omega*v
+    x1 = c_tau0*u1 + c_tau3*omega**2
+    return (c_tau1*u2 + c_tau2*x0 + x1, c_tau4*u2 + c_tau5*x0 + x1,)
+
+
+def nu_dot_math(v, omega, tau_R, tau_L, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    return (c_nu0*omega**2 + c_nu1*tau_L + c_nu1*tau_R, c_nu2*omega*v + c_nu3*tau_R + c_nu4*tau_L,)
+
+
+def reference_rates_math(phi_r, v_r, omega_r):
+    return (v_r*math.cos(phi_r), v_r*math.sin(phi_r), omega_r,)
+
+
+def torque_coefficients_math(m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = 2*I_w
+    x1 = R**2
+    x2 = m_a*x1
+    x3 = 2*x1
+    x4 = m_w*x3
+    x5 = (1/2)/R
+    x6 = 1/L
+    x7 = L**2
+    x8 = x5*x6*(I_a*x1 + I_m*x3 + d**2*x2 + x0*x7 + x4*x7)
+    x9 = (1/2)*R*d*m_a
+    x10 = x6*x9
+    return (x5*(x0 + x2 + x4), x8, x10, -x9, -x8, -x10,)
+
+
+def dynamics_coefficients_math(m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = 2*I_w
+    x1 = R**2
+    x2 = m_a*x1
+    x3 = 2*x1
+    x4 = m_w*x3
+    x5 = 1/(x0 + x2 + x4)
+    x6 = d*x2
+    x7 = L**2
+    x8 = 1/(I_a*x1 + I_m*x3 + d**2*x2 + x0*x7 + x4*x7)
+    x9 = L*R*x8
+    return (x5*x6, R*x5, -x6*x8, x9, -x9,)
+
+
+def stage_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = math.sin(phi_r)
+    x6 = math.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def field_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = omega**2
+    x4 = math.cos(phi_r)
+    x5 = math.sin(phi_r)
+    x6 = -x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 - x1*x7
+    x10 = x0*x7 + x1*x8
+    x11 = x0*x4 + x1*x5
+    x12 = -k2*k4*x6 - k2*omega*x11 + k2*omega_r*x11 - k4*omega + k4*omega_r + k4*v_r*x9 - omega*v_r*x10 + omega_r_dot - v_r**2*x6 + v_r_dot*x9 - x6
+    x13 = omega*v
+    x14 = v_r*x6
+    x15 = v_r*x11
+    x16 = c_tau0*(k1*k3*x10 + k1*omega*x9 - k1*v + k1*x15 - k3*v + k3*x15 - omega*x14 + omega_r*x14 + v_r_dot*x11 + x10) + c_tau3*x3
+    x17 = c_tau1*x12 + c_tau2*x13 + x16
+    x18 = c_tau4*x12 + c_tau5*x13 + x16
+    x19 = 1/plant_R
+    x20 = omega*plant_L*x19
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
+
+
+def rates_A_math(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
+
+
+def stage_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = math.sin(phi_r)
+    x5 = math.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 + x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def field_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega**2
+    x3 = math.cos(phi_r)
+    x4 = math.sin(phi_r)
+    x5 = -x0*x4 + x1*x3
+    x6 = -x + x_r
+    x7 = -y + y_r
+    x8 = x0*x7 + x1*x6
+    x9 = x0*x6 + x1*x7
+    x10 = x0*x3 + x1*x4
+    x11 = -k2*k4*x5 - k2*omega*x10 + k2*omega_r*x10 - k4*omega + k4*omega_r + k4*v_r*x8 - omega*v_r*x9 + omega_r_dot - v_r**2*x5 + v_r_dot*x8 - x5
+    x12 = omega*v
+    x13 = v_r*x5
+    x14 = v_r*x10
+    x15 = c_tau0*(k1*k3*x9 + k1*omega*x8 - k1*v + k1*x14 - k3*v + k3*x14 - omega*x13 + omega_r*x13 + v_r_dot*x10 + x9) + c_tau3*x2
+    x16 = c_tau1*x11 + c_tau2*x12 + x15
+    x17 = c_tau4*x11 + c_tau5*x12 + x15
+    x18 = 1/plant_R
+    x19 = omega*plant_L*x18
+    return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def stage_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = math.sin(phi_r)
+    x6 = math.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def field_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = omega**2
+    x4 = math.cos(phi_r)
+    x5 = math.sin(phi_r)
+    x6 = -x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 + x1*x7
+    x10 = x0*x7 + x1*x8
+    x11 = x0*x4 + x1*x5
+    x12 = -k2*k4*x6 - k2*omega*x11 + k2*omega_r*x11 - k4*omega + k4*omega_r + k4*v_r*x9 - omega*v_r*x10 + omega_r_dot - v_r**2*x6 + v_r_dot*x9 - x6
+    x13 = omega*v
+    x14 = v_r*x6
+    x15 = v_r*x11
+    x16 = c_tau0*(k1*k3*x10 + k1*omega*x9 - k1*v + k1*x15 - k3*v + k3*x15 - omega*x14 + omega_r*x14 + v_r_dot*x11 + x10) + c_tau3*x3
+    x17 = c_tau1*x12 + c_tau2*x13 + x16
+    x18 = c_tau4*x12 + c_tau5*x13 + x16
+    x19 = 1/plant_R
+    x20 = omega*plant_L*x19
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
+
+
+def stage_printed_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = math.sin(phi_r)
+    x5 = math.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def field_printed_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega**2
+    x3 = math.cos(phi_r)
+    x4 = math.sin(phi_r)
+    x5 = -x0*x4 + x1*x3
+    x6 = -x + x_r
+    x7 = -y + y_r
+    x8 = x0*x7 - x1*x6
+    x9 = x0*x6 + x1*x7
+    x10 = x0*x3 + x1*x4
+    x11 = -k2*k4*x5 - k2*omega*x10 + k2*omega_r*x10 - k4*omega + k4*omega_r + k4*v_r*x8 - omega*v_r*x9 + omega_r_dot - v_r**2*x5 + v_r_dot*x8 - x5
+    x12 = omega*v
+    x13 = v_r*x10
+    x14 = v_r*x5
+    x15 = c_tau0*(k1*k3*x9 + k1*omega*x8 - k1*v + k1*x13 - k3*v + k3*x13 - omega*x14 + omega_r*x14 + x13 + x9) + c_tau3*x2
+    x16 = c_tau1*x11 + c_tau2*x12 + x15
+    x17 = c_tau4*x11 + c_tau5*x12 + x15
+    x18 = 1/plant_R
+    x19 = omega*plant_L*x18
+    return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def fd_law_printed_math(x_e, y_e, phi_e, xdot_e, ydot_e, phidot_e, v, omega, v_r, omega_r, v_r_dot, omega_r_dot, k1, k2, k3, k4):
+    x0 = math.cos(phi_e)
+    x1 = v_r*x0
+    x2 = math.sin(phi_e)
+    return (k1*k3*x_e + k1*xdot_e - k3*v + k3*x1 - phidot_e*v_r*x2 + x1 + x_e, k2*k4*x2 + k2*phidot_e*x0 - k4*omega + k4*omega_r + k4*v_r*y_e + omega_r_dot + v_r*ydot_e + v_r_dot*y_e + x2,)
+
+
+def stage_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = math.sin(phi_r)
+    x6 = math.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 - x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def field_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = omega**2
+    x4 = math.cos(phi_r)
+    x5 = math.sin(phi_r)
+    x6 = -x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 - x1*x7
+    x10 = x0*x7 + x1*x8
+    x11 = x0*x4 + x1*x5
+    x12 = -k2*k4*x6 - k2*omega*x11 + k2*omega_r*x11 - k4*omega + k4*omega_r + k4*v_r*x9 - omega*v_r*x10 + omega_r_dot - v_r**2*x6 + v_r_dot*x9 - x6
+    x13 = omega*v
+    x14 = v_r*x11
+    x15 = v_r*x6
+    x16 = c_tau0*(k1*k3*x10 + k1*omega*x9 - k1*v + k1*x14 - k3*v + k3*x14 - omega*x15 + omega_r*x15 + x10 + x14) + c_tau3*x3
+    x17 = c_tau1*x12 + c_tau2*x13 + x16
+    x18 = c_tau4*x12 + c_tau5*x13 + x16
+    x19 = 1/plant_R
+    x20 = omega*plant_L*x19
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
+
+
+def stage_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = math.sin(phi_r)
+    x5 = math.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def field_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega**2
+    x3 = math.cos(phi_r)
+    x4 = math.sin(phi_r)
+    x5 = -x0*x4 + x1*x3
+    x6 = -x + x_r
+    x7 = -y + y_r
+    x8 = x0*x7 + x1*x6
+    x9 = x0*x6 + x1*x7
+    x10 = x0*x3 + x1*x4
+    x11 = -k2*k4*x5 - k2*omega*x10 + k2*omega_r*x10 - k4*omega + k4*omega_r + k4*v_r*x8 - omega*v_r*x9 + omega_r_dot - v_r**2*x5 + v_r_dot*x8 - x5
+    x12 = omega*v
+    x13 = v_r*x10
+    x14 = v_r*x5
+    x15 = c_tau0*(k1*k3*x9 + k1*omega*x8 - k1*v + k1*x13 - k3*v + k3*x13 - omega*x14 + omega_r*x14 + x13 + x9) + c_tau3*x2
+    x16 = c_tau1*x11 + c_tau2*x12 + x15
+    x17 = c_tau4*x11 + c_tau5*x12 + x15
+    x18 = 1/plant_R
+    x19 = omega*plant_L*x18
+    return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def stage_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = math.sin(phi_r)
+    x6 = math.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 + x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def field_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = omega**2
+    x4 = math.cos(phi_r)
+    x5 = math.sin(phi_r)
+    x6 = -x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 + x1*x7
+    x10 = x0*x7 + x1*x8
+    x11 = x0*x4 + x1*x5
+    x12 = -k2*k4*x6 - k2*omega*x11 + k2*omega_r*x11 - k4*omega + k4*omega_r + k4*v_r*x9 - omega*v_r*x10 + omega_r_dot - v_r**2*x6 + v_r_dot*x9 - x6
+    x13 = omega*v
+    x14 = v_r*x11
+    x15 = v_r*x6
+    x16 = c_tau0*(k1*k3*x10 + k1*omega*x9 - k1*v + k1*x14 - k3*v + k3*x14 - omega*x15 + omega_r*x15 + x10 + x14) + c_tau3*x3
+    x17 = c_tau1*x12 + c_tau2*x13 + x16
+    x18 = c_tau4*x12 + c_tau5*x13 + x16
+    x19 = 1/plant_R
+    x20 = omega*plant_L*x19
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
+
+
+def stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = x0*x_r
+    x5 = x1*y_r
+    x6 = x*x0
+    x7 = x1*y
+    x8 = math.sin(phi_r)
+    x9 = x1*x8
+    x10 = math.cos(phi_r)
+    x11 = x0*x10
+    x12 = k1*x4
+    x13 = k1*x5
+    x14 = k1*omega
+    x15 = x1*x14
+    x16 = x0*x14
+    x17 = k1*x6
+    x18 = k1*x7
+    x19 = v_r*x9
+    x20 = v_r*x11
+    x21 = omega*v_r
+    x22 = x0*x8
+    x23 = x1*x10
+    x24 = omega_r*v_r
+    x25 = -k1*v + k1*x19 + k1*x20 - k3*v + k3*x12 + k3*x13 - k3*x17 - k3*x18 + k3*x19 + k3*x20 + v_r_dot*x11 + v_r_dot*x9 + x*x15 - x15*x_r - x16*y + x16*y_r + x21*x22 - x21*x23 - x22*x24 + x23*x24 + x4 + x5 - x6 - x7
+    x26 = 1/d
+    x27 = k1*x26
+    x28 = x1*x27*x_r
+    x29 = x0*x27*y
+    x30 = x14*x26
+    x31 = v_r*x23*x26
+    x32 = omega*x26
+    x33 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x26 + k1*k4*x0*x26*y_r + k1*omega*x*x0*x26 + k1*omega*x1*x26*y + k1*v_r*x0*x26*x8 - k1*x31 - k4*omega + k4*v_r*x0*x26*x8 - k4*x28 - k4*x29 - k4*x31 + omega_r*v_r*x0*x10*x26 + omega_r*v_r*x1*x26*x8 + v_r_dot*x0*x26*x8 - v_r_dot*x23*x26 - x14 - x19*x32 - x20*x32 - x30*x4 - x30*x5
+    x34 = -x + x_r
+    x35 = -y + y_r
+    x36 = omega*v
+    x37 = c_tau0*x25 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x25, x33, x0*x34 + x1*x35, x0*x35 - x1*x34, -phi + phi_r, -v + x12 + x13 - x17 - x18 + x19 + x20, k1*x*x1*x26 + k1*x0*x26*y_r - omega + v_r*x0*x26*x8 - x28 - x29 - x31, c_tau1*x33 + c_tau2*x36 + x37, c_tau4*x33 + c_tau5*x36 + x37,)
+
+
+def stage_point_A_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = x0*x_r
+    x6 = x1*y_r
+    x7 = x*x0
+    x8 = x1*y
+    x9 = math.sin(phi_r)
+    x10 = x1*x9
+    x11 = math.cos(phi_r)
+    x12 = x0*x11
+    x13 = k1*x5
+    x14 = k1*x6
+    x15 = k1*omega
+    x16 = x1*x15
+    x17 = x0*x15
+    x18 = k1*x7
+    x19 = k1*x8
+    x20 = v_r*x10
+    x21 = v_r*x12
+    x22 = omega*v_r
+    x23 = x0*x9
+    x24 = x1*x11
+    x25 = omega_r*v_r
+    x26 = -k1*v + k1*x20 + k1*x21 - k3*v + k3*x13 + k3*x14 - k3*x18 - k3*x19 + k3*x20 + k3*x21 + v_r_dot*x10 + v_r_dot*x12 + x*x16 - x16*x_r - x17*y + x17*y_r + x22*x23 - x22*x24 - x23*x25 + x24*x25 + x5 + x6 - x7 - x8
+    x27 = 1/d
+    x28 = k1*x27
+    x29 = x1*x28*x_r
+    x30 = x0*x28*y
+    x31 = x15*x27
+    x32 = v_r*x24*x27
+    x33 = omega*x27
+    x34 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x27 + k1*k4*x0*x27*y_r + k1*omega*x*x0*x27 + k1*omega*x1*x27*y + k1*v_r*x0*x27*x9 - k1*x32 - k4*omega + k4*v_r*x0*x27*x9 - k4*x29 - k4*x30 - k4*x32 + omega_r*v_r*x0*x11*x27 + omega_r*v_r*x1*x27*x9 + v_r_dot*x0*x27*x9 - v_r_dot*x24*x27 - x15 - x20*x33 - x21*x33 - x31*x5 - x31*x6
+    x35 = -x + x_r
+    x36 = -y + y_r
+    x37 = omega*v
+    x38 = c_tau0*x26 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
+
+
+def stage_corrected_corrected_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = plant_R**(-1.0)
+    x3 = omega*plant_L*x2
+    x4 = numpy.sin(phi_r)
+    x5 = numpy.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 - x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def rates_C_numpy(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = plant_R**(-1.0)
+    x1 = omega*plant_L*x0
+    return (v*numpy.cos(phi), v*numpy.sin(phi), omega, v*x0 + x1, v*x0 - x1,)
+
+
+def torques_numpy(u1, u2, v, omega, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5):
+    x0 = omega*v
+    x1 = c_tau0*u1 + c_tau3*omega**2
+    return (c_tau1*u2 + c_tau2*x0 + x1, c_tau4*u2 + c_tau5*x0 + x1,)
+
+
+def nu_dot_numpy(v, omega, tau_R, tau_L, c_nu0, c_nu1, c_nu2, c_nu3, c_nu4):
+    return (c_nu0*omega**2 + c_nu1*tau_L + c_nu1*tau_R, c_nu2*omega*v + c_nu3*tau_R + c_nu4*tau_L,)
+
+
+def reference_rates_numpy(phi_r, v_r, omega_r):
+    return (v_r*numpy.cos(phi_r), v_r*numpy.sin(phi_r), omega_r,)
+
+
+def torque_coefficients_numpy(m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = 2*I_w
+    x1 = R**2
+    x2 = m_a*x1
+    x3 = 2*x1
+    x4 = m_w*x3
+    x5 = (1/2)/R
+    x6 = L**(-1.0)
+    x7 = L**2
+    x8 = x5*x6*(I_a*x1 + I_m*x3 + d**2*x2 + x0*x7 + x4*x7)
+    x9 = (1/2)*R*d*m_a
+    x10 = x6*x9
+    return (x5*(x0 + x2 + x4), x8, x10, -x9, -x8, -x10,)
+
+
+def dynamics_coefficients_numpy(m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = 2*I_w
+    x1 = R**2
+    x2 = m_a*x1
+    x3 = 2*x1
+    x4 = m_w*x3
+    x5 = (x0 + x2 + x4)**(-1.0)
+    x6 = d*x2
+    x7 = L**2
+    x8 = (I_a*x1 + I_m*x3 + d**2*x2 + x0*x7 + x4*x7)**(-1.0)
+    x9 = L*R*x8
+    return (x5*x6, R*x5, -x6*x8, x9, -x9,)
+
+
+def linearised_loop_numpy(v_r, omega_r, k1, k2, k3, k4):
+    return numpy.array([[-k1, omega_r, 0, 1, 0], [-omega_r, 0, v_r, 0, 0], [0, -v_r, -k2, 0, 1], [-1, 0, 0, -k3, 0], [0, 0, -1, 0, -k4]])
+
+
+def stage_corrected_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    x5 = numpy.sin(phi_r)
+    x6 = numpy.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def rates_A_numpy(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
+
+
+def stage_corrected_printed_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = plant_R**(-1.0)
+    x3 = omega*plant_L*x2
+    x4 = numpy.sin(phi_r)
+    x5 = numpy.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 + x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def stage_corrected_printed_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    x5 = numpy.sin(phi_r)
+    x6 = numpy.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def stage_printed_corrected_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = plant_R**(-1.0)
+    x3 = omega*plant_L*x2
+    x4 = numpy.sin(phi_r)
+    x5 = numpy.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def stage_printed_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    x5 = numpy.sin(phi_r)
+    x6 = numpy.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 - x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def stage_printed_printed_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = plant_R**(-1.0)
+    x3 = omega*plant_L*x2
+    x4 = numpy.sin(phi_r)
+    x5 = numpy.cos(phi_r)
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
+def stage_printed_printed_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    x5 = numpy.sin(phi_r)
+    x6 = numpy.cos(phi_r)
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 + x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
+def stage_point_A_corrected_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = plant_R**(-1.0)
+    x3 = omega*plant_L*x2
+    x4 = x0*x_r
+    x5 = x1*y_r
+    x6 = x*x0
+    x7 = x1*y
+    x8 = numpy.sin(phi_r)
+    x9 = x1*x8
+    x10 = numpy.cos(phi_r)
+    x11 = x0*x10
+    x12 = k1*x4
+    x13 = k1*x5
+    x14 = k1*omega
+    x15 = x1*x14
+    x16 = x0*x14
+    x17 = k1*x6
+    x18 = k1*x7
+    x19 = v_r*x9
+    x20 = v_r*x11
+    x21 = omega*v_r
+    x22 = x0*x8
+    x23 = x1*x10
+    x24 = omega_r*v_r
+    x25 = -k1*v + k1*x19 + k1*x20 - k3*v + k3*x12 + k3*x13 - k3*x17 - k3*x18 + k3*x19 + k3*x20 + v_r_dot*x11 + v_r_dot*x9 + x*x15 - x15*x_r - x16*y + x16*y_r + x21*x22 - x21*x23 - x22*x24 + x23*x24 + x4 + x5 - x6 - x7
+    x26 = d**(-1.0)
+    x27 = k1*x26
+    x28 = x1*x27*x_r
+    x29 = x0*x27*y
+    x30 = x14*x26
+    x31 = v_r*x23*x26
+    x32 = omega*x26
+    x33 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x26 + k1*k4*x0*x26*y_r + k1*omega*x*x0*x26 + k1*omega*x1*x26*y + k1*v_r*x0*x26*x8 - k1*x31 - k4*omega + k4*v_r*x0*x26*x8 - k4*x28 - k4*x29 - k4*x31 + omega_r*v_r*x0*x10*x26 + omega_r*v_r*x1*x26*x8 + v_r_dot*x0*x26*x8 - v_r_dot*x23*x26 - x14 - x19*x32 - x20*x32 - x30*x4 - x30*x5
+    x34 = -x + x_r
+    x35 = -y + y_r
+    x36 = omega*v
+    x37 = c_tau0*x25 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x25, x33, x0*x34 + x1*x35, x0*x35 - x1*x34, -phi + phi_r, -v + x12 + x13 - x17 - x18 + x19 + x20, k1*x*x1*x26 + k1*x0*x26*y_r - omega + v_r*x0*x26*x8 - x28 - x29 - x31, c_tau1*x33 + c_tau2*x36 + x37, c_tau4*x33 + c_tau5*x36 + x37,)
+
+
+def stage_point_A_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = numpy.cos(phi)
+    x1 = numpy.sin(phi)
+    x2 = omega*plant_d
+    x3 = plant_R**(-1.0)
+    x4 = omega*plant_L*x3
+    x5 = x0*x_r
+    x6 = x1*y_r
+    x7 = x*x0
+    x8 = x1*y
+    x9 = numpy.sin(phi_r)
+    x10 = x1*x9
+    x11 = numpy.cos(phi_r)
+    x12 = x0*x11
+    x13 = k1*x5
+    x14 = k1*x6
+    x15 = k1*omega
+    x16 = x1*x15
+    x17 = x0*x15
+    x18 = k1*x7
+    x19 = k1*x8
+    x20 = v_r*x10
+    x21 = v_r*x12
+    x22 = omega*v_r
+    x23 = x0*x9
+    x24 = x1*x11
+    x25 = omega_r*v_r
+    x26 = -k1*v + k1*x20 + k1*x21 - k3*v + k3*x13 + k3*x14 - k3*x18 - k3*x19 + k3*x20 + k3*x21 + v_r_dot*x10 + v_r_dot*x12 + x*x16 - x16*x_r - x17*y + x17*y_r + x22*x23 - x22*x24 - x23*x25 + x24*x25 + x5 + x6 - x7 - x8
+    x27 = d**(-1.0)
+    x28 = k1*x27
+    x29 = x1*x28*x_r
+    x30 = x0*x28*y
+    x31 = x15*x27
+    x32 = v_r*x24*x27
+    x33 = omega*x27
+    x34 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x27 + k1*k4*x0*x27*y_r + k1*omega*x*x0*x27 + k1*omega*x1*x27*y + k1*v_r*x0*x27*x9 - k1*x32 - k4*omega + k4*v_r*x0*x27*x9 - k4*x29 - k4*x30 - k4*x32 + omega_r*v_r*x0*x11*x27 + omega_r*v_r*x1*x27*x9 + v_r_dot*x0*x27*x9 - v_r_dot*x24*x27 - x15 - x20*x33 - x21*x33 - x31*x5 - x31*x6
+    x35 = -x + x_r
+    x36 = -y + y_r
+    x37 = omega*v
+    x38 = c_tau0*x26 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
