@@ -46,12 +46,10 @@ from .layout import (ARGUMENTS, LAW_OUTPUTS, POSE, RATE_OUTPUTS, REFERENCE_POSE,
                      STATE_NAMES, TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES)
 from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, u1, u2, v, x, y
 
-__all__ = ["LAWS", "LoopConfig", "configurations", "BACKENDS", "ARGS", "Arguments",
-           "stage_arguments", "LINEARISED_ARGS", "to_plain", "law_expressions",
-           "torque_expressions", "kinematic_expressions", "dynamics_expressions",
-           "reference_expressions", "finite_difference_expressions", "definitions", "ROLES", "LOOP_ROLES",
-           "function_name", "function_source", "GENERATED", "sources", "source_hash", "current",
-           "functions", "module_text", "write", "main"]
+__all__ = ["LAWS", "LoopConfig", "configurations", "BACKENDS", "Arguments", "stage_arguments",
+           "LINEARISED_ARGS", "ROLES", "LOOP_ROLES", "function_name", "function_source",
+           "GENERATED", "sources", "source_hash", "current", "functions", "module_text", "write",
+           "main"]
 
 # --- the configurations ---------------------------------------------------------------------------
 
@@ -121,9 +119,9 @@ BACKENDS = ("math", "numpy")
 # --- the plain symbols and the order of the arguments ---------------------------------------------
 
 #: The plain symbols every generated function of the loop takes first, named as ddmr.layout's
-#: ARGUMENTS; SYMBOL[name] is each.  (A Symbol is its name: phi, v, omega, ... below are these.)
-ARGS = sp.symbols(ARGUMENTS)
-_SYMBOL = dict(zip(ARGUMENTS, ARGS))
+#: ARGUMENTS; _SYMBOL[name] is each.  (A Symbol is its name: phi, v, omega, ... below are these.)
+_ARGS = sp.symbols(ARGUMENTS)
+_SYMBOL = dict(zip(ARGUMENTS, _ARGS))
 #: What each plain symbol stands for in ddmr's symbolic model and law.
 _SYMBOLIC = {"x": x, "y": y, "phi": phi, "v": v, "omega": omega, "x_r": ctl.x_r, "y_r": ctl.y_r,
              "phi_r": ctl.phi_r, "v_r": ctl.v_r, "omega_r": ctl.omega_r, "v_r_dot": ctl.v_r_dot,
@@ -144,7 +142,7 @@ LINEARISED_ARGS = (_SYMBOL["v_r"], _SYMBOL["omega_r"], *GAINS)
 class Arguments:
     """What one robot gives the generated functions after their state arguments."""
 
-    #: stage() after ARGS, and field() after ARGS and before `nu` (stage_arguments' order)
+    #: stage() after ARGUMENTS, and field() after them and before `nu` (stage_arguments' order)
     stage: tuple
     #: nu_dot() after (v, omega, tau_R, tau_L), and field() last: the plant's coefficients of (10)
     nu: tuple
@@ -155,20 +153,20 @@ class Arguments:
 
 
 def stage_arguments(parameters, gains, torque, plant):
-    """The order of stage()'s arguments after ARGS, for its symbols and for a robot's values."""
+    """The order of stage()'s arguments after ARGUMENTS, for its symbols and a robot's values."""
     return (*parameters, *gains, *torque, *plant)
 
 
-def to_plain(expr):
-    """Replace the dynamicsymbols of the state and the reference by the plain symbols ARGS."""
+def _to_plain(expr):
+    """Replace the dynamicsymbols of the state and the reference by the plain symbols _ARGS."""
     return sp.sympify(expr).xreplace({_SYMBOLIC[name]: _SYMBOL[name] for name in ARGUMENTS})
 
 
 # --- the loop's expressions -------------------------------------------------------------------------
 
 @functools.lru_cache(maxsize=None)
-def law_expressions(law="corrected", error_pose="corrected"):
-    """The law's outputs (ddmr.layout.LAW_OUTPUTS) in ARGS, the parameters and gains.
+def _law_expressions(law="corrected", error_pose="corrected"):
+    """The law's outputs (ddmr.layout.LAW_OUTPUTS) in _ARGS, the parameters and gains.
 
     ddmr.control.acceleration_law(law) with the error pose of (14), or ddmr.point_a_control for
     law="point_A".  sin and cos of phi_e = phi_r - phi are expanded into those of phi and phi_r.
@@ -181,38 +179,38 @@ def law_expressions(law="corrected", error_pose="corrected"):
         pose = dict(zip((ctl.x_e, ctl.y_e, ctl.phi_e), ctl.error_pose(error_pose)))
         outputs = [sp.expand_trig(sp.sympify(o).xreplace(pose))
                    for o in (*ctl.acceleration_law(law), ctl.x_e, ctl.y_e, ctl.phi_e, e4, e5)]
-    return tuple(to_plain(e) for e in outputs)
+    return tuple(_to_plain(e) for e in outputs)
 
 
 @functools.lru_cache(maxsize=None)
-def torque_expressions():
+def _torque_expressions():
     """[tau_R, tau_L] of the torque law (11) (ddmr.dynamics.torque_law()) in u1, u2, v, omega."""
-    return tuple(to_plain(e) for e in dyn.torque_law())
+    return tuple(_to_plain(e) for e in dyn.torque_law())
 
 
 @functools.lru_cache(maxsize=None)
-def kinematic_expressions(point="C"):
+def _kinematic_expressions(point="C"):
     """[x', y', phi', theta_R', theta_L'] of the plant, from ddmr.kinematics.velocity_map(point)."""
     choice("plant_point", point, kin.POINTS)
     rates = sp.Matrix(kin.velocity_map(point)) * sp.Matrix(kin.nu_vector())
-    return tuple(to_plain(r) for r in rates)
+    return tuple(_to_plain(r) for r in rates)
 
 
 @functools.lru_cache(maxsize=None)
-def dynamics_expressions():
+def _dynamics_expressions():
     """[v', omega'] from ddmr.dynamics.reduced_model() (the paper's (10); the same about A and C)."""
     plain = dict(zip((v, omega, tau_R, tau_L), _NU_ARGS))
     return tuple(sp.sympify(e).xreplace(plain) for e in dyn.reduced_model().nu_dot)
 
 
 @functools.lru_cache(maxsize=None)
-def reference_expressions():
+def _reference_expressions():
     """[x_r', y_r', phi_r']: the reference is a unicycle (ddmr.kinematics' map for point C)."""
     rates = (sp.Matrix(kin.base_velocity_map("C")) * sp.Matrix(kin.nu_vector()))
     return tuple(rates.xreplace(dict(zip((phi, v, omega), _REF_ARGS))))
 
 
-def finite_difference_expressions(law):
+def _finite_difference_expressions(law):
     """(u1, u2) of ddmr.control.finite_difference_law in the plain symbols _FD_ARGS and the gains."""
     source = (ctl.x_e, ctl.y_e, ctl.phi_e, ctl.XE_DOT, ctl.YE_DOT, ctl.PHIE_DOT, v, omega, ctl.v_r,
               ctl.omega_r, ctl.v_r_dot, ctl.omega_r_dot)
@@ -237,9 +235,9 @@ def _hoist(exprs, variables, prefix):
     return rewritten, tuple(coefficients.values()), tuple(coefficients)
 
 
-def linearised_loop():
+def _linearised_loop():
     """(arguments, the 5x5 matrix): ddmr.control.linearised_loop() in LINEARISED_ARGS."""
-    A = to_plain(ctl.linearised_loop())
+    A = _to_plain(ctl.linearised_loop())
     leftover = A.free_symbols - set(LINEARISED_ARGS)
     if leftover:  # a guard: the linearised loop must not need v_r', omega_r' or the state
         raise RuntimeError(f"the linearised loop depends on {sorted(map(str, leftover))}")
@@ -247,15 +245,15 @@ def linearised_loop():
 
 
 @functools.lru_cache(maxsize=None)
-def definitions(config, backend):
+def _definitions(config, backend):
     """{role: (arguments, expressions)} of every function of one configuration and backend."""
     torques, tau_symbols, tau_coefficients = _hoist(
-        torque_expressions(), (*_U, _SYMBOL["v"], _SYMBOL["omega"]), "c_tau")
-    rates, nu_symbols, nu_coefficients = _hoist(dynamics_expressions(), _NU_ARGS, "c_nu")
-    law = dict(zip(LAW_OUTPUTS, law_expressions(config.law, config.error_pose)))
+        _torque_expressions(), (*_U, _SYMBOL["v"], _SYMBOL["omega"]), "c_tau")
+    rates, nu_symbols, nu_coefficients = _hoist(_dynamics_expressions(), _NU_ARGS, "c_nu")
+    law = dict(zip(LAW_OUTPUTS, _law_expressions(config.law, config.error_pose)))
     to_plant = dict(zip(PARAMETERS, _PLANT))
-    kinematics = [e.xreplace(to_plant) for e in kinematic_expressions(config.plant_point)]
-    stage_args = ARGS + stage_arguments(PARAMETERS, GAINS, tau_symbols, _PLANT)
+    kinematics = [e.xreplace(to_plant) for e in _kinematic_expressions(config.plant_point)]
+    stage_args = _ARGS + stage_arguments(PARAMETERS, GAINS, tau_symbols, _PLANT)
     commanded = dict(zip(TORQUE_OUTPUTS, (e.xreplace({u1: law["u1"], u2: law["u2"]})
                                           for e in torques)))
     outputs = {**dict(zip(RATE_OUTPUTS, kinematics)), **law, **commanded}
@@ -264,7 +262,7 @@ def definitions(config, backend):
         "torques": ((*_U, _SYMBOL["v"], _SYMBOL["omega"], *tau_symbols), torques),
         "rates": (_RATE_ARGS + _PLANT, kinematics),
         "nu_dot": (_NU_ARGS + nu_symbols, rates),
-        "reference_rates": (_REF_ARGS, reference_expressions()),
+        "reference_rates": (_REF_ARGS, _reference_expressions()),
         "torque_coefficients": (PARAMETERS, tau_coefficients),
         "dynamics_coefficients": (PARAMETERS, nu_coefficients),
     }
@@ -272,9 +270,9 @@ def definitions(config, backend):
         held = {_TAU["tau_R"]: commanded["tau_R_cmd"], _TAU["tau_L"]: commanded["tau_L_cmd"]}
         rate_of = {**dict(zip(POSE + WHEEL_ANGLES, kinematics)),
                    **dict(zip(VELOCITY, (e.xreplace(held) for e in rates))),
-                   **dict(zip(REFERENCE_POSE, reference_expressions()))}
+                   **dict(zip(REFERENCE_POSE, _reference_expressions()))}
         defs["field"] = (stage_args + nu_symbols, [rate_of[name] for name in STATE_NAMES])
-        defs["fd_law"] = (_FD_ARGS + GAINS, finite_difference_expressions(config.law))
+        defs["fd_law"] = (_FD_ARGS + GAINS, _finite_difference_expressions(config.law))
     return defs
 
 
@@ -324,9 +322,9 @@ def function_source(role, config, backend):
     if not _has(role, config, backend):
         return None
     if role == "linearised_loop":
-        args, exprs = linearised_loop()
+        args, exprs = _linearised_loop()
     else:
-        args, exprs = definitions(config, backend)[role]
+        args, exprs = _definitions(config, backend)[role]
         exprs = tuple(exprs)
     printer = _PRINTERS[backend]({"fully_qualified_modules": True, "inline": True,
                                   "allow_unknown_functions": True, "user_functions": {}})

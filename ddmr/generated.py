@@ -55,7 +55,7 @@ __all__ = [
     'stage_point_A_corrected_A_numpy',
 ]
 
-SOURCE_HASH = 'b852bb26985220c53c21232fe2166498'
+SOURCE_HASH = '3fe7d1119ef02f7b3f6ee6f1e5087ccb'
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
 
