@@ -65,20 +65,50 @@ html_show_sourcelink = False
 
 import re  # noqa: E402
 
-_NUMPYDOC_SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Examples|Attributes)$")
+_NUMPYDOC_SECTION = re.compile(r"^(Parameters|Returns|Yields|Raises|Examples|Attributes|Warns)$")
+#: A paragraph laid out in columns (a map of names, a table): two names three spaces apart, or an
+#: indented first line.  Such a paragraph is shown as written, the others as prose.
+_COLUMNS = re.compile(r"\S {3,}\S")
+_MARKUP = re.compile(r"([\\*`|_])")
 
 
-def _verbatim(app, what, name, obj, options, lines):
+def _prose(app, what, name, obj, options, lines):
     """Show a docstring that is not in numpydoc's format (no section such as Parameters above a
-    line of dashes) as it is written, in a literal block: its aligned columns are plain text, not
-    reStructuredText.  Docstrings in numpydoc's format are left to napoleon."""
+    line of dashes) as prose, paragraph by paragraph: reStructuredText's inline markup
+    characters escaped (the text is plain), a paragraph laid out in columns kept as a literal
+    block, a doctest (>>>) as one.  Docstrings in numpydoc's format are left to napoleon, and
+    so are no others: napoleon would read a constant's "what: more" as its type (_kept)."""
     numpydoc = any(_NUMPYDOC_SECTION.match(a.strip()) and set(b.strip()) == {"-"}
                    for a, b in zip(lines, lines[1:]))
     if numpydoc or not any(line.strip() for line in lines):
         return
-    text = [line.rstrip() for line in lines]
-    lines[:] = [".. code-block:: text", ""] + ["    " + line if line else "" for line in text] + [""]
+    out, paragraph = [], []
+    for line in [*lines, ""]:
+        if line.strip():
+            paragraph.append(line.rstrip())
+            continue
+        if paragraph:
+            if paragraph[0].lstrip().startswith(">>>"):
+                out += paragraph
+            elif paragraph[0].startswith(" ") or any(_COLUMNS.search(p) for p in paragraph):
+                out += [".. code-block:: text", ""] + ["    " + p for p in paragraph]
+            else:
+                out += [_MARKUP.sub(r"\\\1", p) for p in paragraph]
+            out.append("")
+            paragraph = []
+    lines[:] = out
+    _PROSE[what, name] = list(out)
+
+
+_PROSE = {}
+
+
+def _kept(app, what, name, obj, options, lines):
+    """The prose of _prose again, after napoleon: what napoleon made of it is dropped."""
+    if (what, name) in _PROSE:
+        lines[:] = _PROSE.pop((what, name))
 
 
 def setup(app):
-    app.connect("autodoc-process-docstring", _verbatim, priority=400)  # before napoleon (500)
+    app.connect("autodoc-process-docstring", _prose, priority=400)  # before napoleon (500)
+    app.connect("autodoc-process-docstring", _kept, priority=600)   # and after it

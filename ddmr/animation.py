@@ -43,7 +43,9 @@ FRAME_STEP = 0.1
 PALETTE_COLORS = 32
 #: The colours: the robot as the figures draw it (ddmr.plotting.ACTUAL), the reference dark grey.
 ROBOT_COLOR = OKABE_ITO["blue"]
+#: The reference's colour, dark grey.
 REFERENCE_COLOR = "0.2"
+#: The wheels' colour, near-black.
 WHEEL_COLOR = "0.15"
 
 

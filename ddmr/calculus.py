@@ -24,7 +24,9 @@ __all__ = ["xe", "ye", "phie", "TO_T", "TO_PLAIN", "is_zero", "d_dt", "along_15"
 
 #: The error pose (14) as functions of time (ddmr.control writes it as plain symbols).
 xe, ye, phie = dynamicsymbols("x_e y_e phi_e")
+#: {plain symbol: function of time} for the error pose, and the way back.
 TO_T = {control.x_e: xe, control.y_e: ye, control.phi_e: phie}
+#: {function of time: plain symbol}, TO_T's inverse.
 TO_PLAIN = {xe: control.x_e, ye: control.y_e, phie: control.phi_e}
 
 

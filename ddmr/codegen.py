@@ -444,7 +444,9 @@ def module_text(source_hash_=None):
             "import numpy\n\n"
             "__all__ = [\n" + "".join(f"    {name!r},\n" for name in ("SOURCE_HASH", "SOURCES", *seen))
             + "]\n\n"
+            "#: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).\n"
             f"SOURCE_HASH = {hash_!r}\n"
+            "#: The ddmr modules the functions were generated from.\n"
             f"SOURCES = {sources()!r}\n")
     return head + "".join(f"\n\n{source.rstrip()}\n" for source in seen.values())
 

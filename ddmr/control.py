@@ -39,6 +39,7 @@ v_r_dot, omega_r_dot = sp.symbols("vdot_r omegadot_r")
 #: eps = (x_e, y_e, phi_e, e4, e5) of the closed loop (closed_loop()).  velocity_errors() gives
 #: their expressions in the robot's state.
 e4, e5 = sp.symbols("e_4 e_5")
+#: The closed loop's error state eps = (x_e, y_e, phi_e, e4, e5), in this order.
 ERROR_STATE = (x_e, y_e, phi_e, e4, e5)
 
 #: The error pose as functions of time, used only while differentiating.

@@ -36,6 +36,7 @@ _OTHER_STYLES = [{"color": OKABE_ITO[c], "linestyle": ls, "linewidth": 1.4}
                  for c, ls in (("orange", "-"), ("green", "-."), ("purple", ":"), ("sky", "--"),
                                ("black", (0, (3, 1, 1, 1, 1, 1))), ("orange", "--"),
                                ("green", ":"), ("purple", "-."))]
+#: The time axis' label.
 TIME_LABEL = r"$t$ (s)"
 #: How Sec. V's quoted values are marked: a value at a given time ...
 QUOTED = {"color": "k", "marker": "x", "markersize": 7, "markeredgewidth": 1.5, "linestyle": "none",
@@ -562,5 +563,6 @@ MAIN_FIGURES = {
 TRANSIENT = 2.0
 #: ... shown to 2.5 s, so that Sec. V's 2 s sits inside the data, with what follows it visible.
 TRANSIENT_VIEW = 2.5
+#: Figs 4-9 over the transient, by file stem (the MAIN_FIGURES names with "_0-2s").
 TRANSIENT_FIGURES = {f"{name}_0-2s": (lambda sim, f=function: f(sim, t_max=TRANSIENT_VIEW))
                      for name, function in MAIN_FIGURES.items() if name != "fig3_path"}

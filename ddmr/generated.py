@@ -55,7 +55,9 @@ __all__ = [
     'stage_point_A_corrected_A_numpy',
 ]
 
-SOURCE_HASH = '3fe7d1119ef02f7b3f6ee6f1e5087ccb'
+#: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
+SOURCE_HASH = '8e7915f7ac871c80ceedef6dbedf89dc'
+#: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
 

@@ -26,6 +26,7 @@ __all__ = ["POINTS", "trig_reduce", "tidy", "solve_linear", "cached_per_point", 
 if x.args != (t,):  # everything here differentiates with respect to t
     raise ImportError("ddmr.symbols.t is not the time the dynamicsymbols depend on")
 
+#: The reference points (x, y) may be: the paper's A, or the axle midpoint C.
 POINTS = ("A", "C")
 
 

@@ -28,17 +28,21 @@ __all__ = ["POSE", "VELOCITY", "WHEEL_ANGLES", "REFERENCE_POSE", "ROBOT_STATE", 
            "STATE_NAMES",
            "REFERENCE_VALUES", "ARGUMENTS", "LAW_OUTPUTS", "RATE_OUTPUTS", "TORQUE_OUTPUTS",
            "STAGE_OUTPUTS", "STAGE", "RATES", "LAW", "TORQUES", "SIGNAL_NAMES", "INDEX",
-           "positions", "picker", "joined", "arguments", "ReferenceValues", "check_reference", "reference_at", "STATE_LIMIT",
-           "SimulationError", "describe", "check_start", "perturb_starts", "perturbed"]
+           "positions", "picker", "joined", "arguments", "ReferenceValues", "check_reference",
+           "reference_at", "STATE_LIMIT", "SimulationError", "describe", "check_start",
+           "perturb_starts", "perturbed"]
 
 # --- the names, in order ------------------------------------------------------------------------
 
-#: The tracked point's pose, its velocities nu and the wheel angles: the robot's state.
+#: The tracked point's pose (m, m, rad) ...
 POSE = ("x", "y", "phi")
+#: ... its velocities nu (m/s, rad/s) ...
 VELOCITY = ("v", "omega")
+#: ... and the wheel angles (rad): the robot's state.
 WHEEL_ANGLES = ("theta_R", "theta_L")
 #: The reference's pose, integrated beside the robot's (the reference is a unicycle).
 REFERENCE_POSE = ("x_r", "y_r", "phi_r")
+#: The robot's state, in order.
 ROBOT_STATE = POSE + VELOCITY + WHEEL_ANGLES
 #: The entries whose rates the kinematics give, q' = S nu: the pose and the wheel angles.
 KINEMATIC = POSE + WHEEL_ANGLES
@@ -53,15 +57,20 @@ ARGUMENTS = POSE + VELOCITY + REFERENCE_POSE + REFERENCE_VALUES
 #: The outputs of the law ((27), or the point-A law): u = nu', the error pose (14) and the
 #: velocity errors (20).
 LAW_OUTPUTS = ("u1", "u2", "x_e", "y_e", "phi_e", "e4", "e5")
-#: The outputs of the generated stage function, in three groups: the plant's kinematic rates
-#: q' = S nu (of the pose and the wheel angles), the law, and the torques (11) it commands.
+#: The first group of the generated stage function's outputs: the plant's kinematic rates
+#: q' = S nu (of the pose and the wheel angles) ...
 RATE_OUTPUTS = tuple(f"{name}_dot" for name in KINEMATIC)
+#: ... then the law's (LAW_OUTPUTS), then the torques (11) the law commands.
 TORQUE_OUTPUTS = ("tau_R_cmd", "tau_L_cmd")
+#: The stage function's outputs, in order.
 STAGE_OUTPUTS = RATE_OUTPUTS + LAW_OUTPUTS + TORQUE_OUTPUTS
-#: Where each output of the stage function is (STAGE[name]), and its groups as slices.
+#: Where each output of the stage function is (STAGE[name]) ...
 STAGE = {name: i for i, name in enumerate(STAGE_OUTPUTS)}
+#: ... its kinematic rates as a slice of its outputs ...
 RATES = slice(0, len(RATE_OUTPUTS))
+#: ... the law's ...
 LAW = slice(RATES.stop, RATES.stop + len(LAW_OUTPUTS))
+#: ... and the commanded torques.
 TORQUES = slice(LAW.stop, len(STAGE_OUTPUTS))
 
 #: The signals of a run (ddmr.simulation.Simulation), computed with the right-hand side's own

@@ -24,6 +24,7 @@ __all__ = ["SETTLE_POSITION", "SETTLE_HEADING", "PEAK_WINDOW", "signal_at", "gri
 #: The settling criterion of the key numbers: position error below 2 cm, heading error below
 #: 0.02 rad, for the rest of the run.
 SETTLE_POSITION = 0.02
+#: The heading half of the band (rad); SETTLE_POSITION the position's (m).
 SETTLE_HEADING = 0.02
 #: The window (s) in which the key numbers look for the right torque's early peak (Sec. V, Fig. 8).
 PEAK_WINDOW = 0.5

@@ -23,6 +23,7 @@ import decimal
 
 __all__ = ["PAPER_QUOTES", "SHAPES", "QUOTE_TITLES", "printed_value", "figure_scale"]
 
+#: Every number Sec. V quotes, typed once as printed: {quote: its value, unit, key, how read}.
 PAPER_QUOTES = {
     "pose_agreement_time": dict(
         printed="1.8", unit="s", key="settle_time", read="time", figure=4,

@@ -94,7 +94,9 @@ STYLE = {
 #: Line roles shared by every figure: the reference dashed near-black, the robot solid blue, a
 #: second robot quantity (the left wheel, a second run) orange.
 REFERENCE = {"color": "0.15", "linestyle": "--"}
+#: The robot's line: solid blue.
 ACTUAL = {"color": OKABE_ITO["blue"], "linestyle": "-"}
+#: A second robot quantity (the left wheel, a second run): solid orange.
 SECOND = {"color": OKABE_ITO["orange"], "linestyle": "-"}
 
 
@@ -146,6 +148,7 @@ def save_figure(fig, name: str, directory=None) -> list[pathlib.Path]:
 #: 1000-pixel figure is 1e-3 pixel), and axis limits to LIMIT_DIGITS significant figures of
 #: their span.
 POSITION_DECIMALS = 6
+#: Significant figures of an axis's span its limits are rounded to.
 LIMIT_DIGITS = 9
 
 

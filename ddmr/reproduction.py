@@ -44,6 +44,7 @@ ERROR_VIEWS = {
     "global frame, q_r - q": lambda s: (s.x_r - s.x, s.y_r - s.y, s.phi_r - s.phi),
     "global frame, q - q_r": lambda s: (s.x - s.x_r, s.y - s.y_r, s.phi - s.phi_r),
 }
+#: The view of (14) itself: the robot frame, q_r - q.
 MAIN_VIEW = "robot frame, q_r - q"
 
 #: Simulink's defaults for a continuous model (R2016b and later): the variable-step ode45
@@ -236,6 +237,7 @@ PLOT_FRACTION = 0.05
 #: Verdicts that count as a match in a reading's score.
 MATCHES = ("reproduced", "consistent", "holds")
 
+#: The verdict rule in words, as reproduce/02 prints it.
 VERDICT_RULE = (
     f"a number Sec. V prints is reproduced if ours is within {RELATIVE_TOLERANCE:.0%} of it and of "
     f"the same sign (a size printed without a sign, the orientation error, is compared in size); "

@@ -28,16 +28,18 @@ from .symbols import t
 __all__ = ["V_R", "OMEGA_R", "PHI_R", "POSE0", "VELOCITY0", "REFERENCE_POSE0", "T_FINAL",
            "Start", "paper_reference"]
 
-#: Sec. V's reference velocities (m/s, rad/s; the paper gives no units, erratum E39).
+#: Sec. V's reference speed v_r (m/s; the paper gives no units, erratum E39) ...
 V_R = sp.Integer(2)
+#: ... and its turning rate omega_r (rad/s).
 OMEGA_R = 2 + sp.sin(t)
 #: The reference heading: the antiderivative of omega_r, with no constant of integration.
 PHI_R = sp.integrate(OMEGA_R, t)
 
-#: Initial conditions of the main scenario: the robot's pose (x, y, phi) and velocity (v, omega),
-#: and the reference's pose (x_r, y_r, phi_r) at t = 0.
+#: The main scenario's start (Start's defaults): the robot's pose (x, y, phi) at t = 0 ...
 POSE0 = (0.0, 0.0, 0.0)
+#: ... its velocity (v, omega) ...
 VELOCITY0 = (0.0, 0.0)
+#: ... and the reference's pose (x_r, y_r, phi_r), its heading PHI_R(0) = -1 rad.
 REFERENCE_POSE0 = (0.0, 0.0, float(PHI_R.subs(t, 0)))
 #: Sec. V's figures run from 0 to 10 s.
 T_FINAL = 10.0
@@ -49,7 +51,9 @@ class Start:
 
     By default the paper's scenario as this project reads it (erratum E44): the robot at rest at
     [0, 0, 0], the reference at the origin with the heading phi_r(0) = -1 rad (POSE0, VELOCITY0,
-    REFERENCE_POSE0).  The wheel angles start at 0.
+    REFERENCE_POSE0).  The wheel angles start at 0.  Each entry is a finite number or, for
+    ddmr.batch.simulate_batch, a 1-D array over runs; they are stored as tuples of floats (and
+    read-only arrays).
 
     Attributes
     ----------
@@ -59,9 +63,6 @@ class Start:
         (v, omega) (m/s, rad/s).
     reference_pose : sequence of 3
         (x_r, y_r, phi_r) (m, m, rad).
-
-    Each entry is a finite number or, for ddmr.batch.simulate_batch, a 1-D array over runs; they
-    are stored as tuples of floats (and read-only arrays).
 
     Raises
     ------

@@ -38,8 +38,9 @@ __all__ = ["DERIVATIVES", "METHODS", "RTOL", "ATOL", "RTOL_RANGE", "ATOL_RANGE",
 #: independent checks (reproduce/04_numerical_trust.ipynb) and as the Simulink-defaults reading
 #: (ode45 is RK45's pair).
 METHODS = ("DOP853", "RK45", "Radau", "LSODA")
-#: The main scenario's tolerances.
+#: The main scenario's relative tolerance ...
 RTOL = 1e-10
+#: ... and its absolute tolerance.
 ATOL = 1e-12
 #: The tolerances solve_ivp is given (here and in ddmr.stability): below 100 machine epsilons
 #: solve_ivp raises rtol itself; above 1e-3 (rtol) or 1e-6 (atol), Simulink's defaults, the dense
@@ -47,6 +48,7 @@ ATOL = 1e-12
 #: settling time comes out 9 times too late).  ddmr.summary.key_numbers() warns about any run
 #: looser than RTOL, ATOL.
 RTOL_RANGE = (100 * np.finfo(float).eps, 1e-3)
+#: ... and the absolute tolerances.
 ATOL_RANGE = (1e-300, 1e-6)
 #: The most right-hand-side evaluations simulate() spends before it stops: the main scenario
 #: needs about 3000 (DOP853) or 20000 (Radau); an explicit method on a stiff loop (gains of 1e4

@@ -28,7 +28,9 @@ tau_R, tau_L = dynamicsymbols("tau_R tau_L")
 #: The auxiliary input u = nu' = [v', omega'] of (11), (12), (19): what the law (27) commands.
 u1, u2 = sp.symbols("u1 u2")
 
+#: The robot's parameters, in the order of RobotParameters' fields (the generated functions' too).
 PARAMETERS = (m_a, m_w, I_a, I_m, I_w, L, d, R)
+#: The gains, k1 to k4.
 GAINS = (k1, k2, k3, k4)
 
 

@@ -3,6 +3,7 @@ load on first use (no SciPy for `import ddmr`, no MuJoCo but for the MuJoCo clos
 module declares __all__, and every name in it exists."""
 import ast
 import importlib
+import importlib.util
 import pathlib
 import subprocess
 import sys
@@ -71,3 +72,35 @@ def test_the_book_has_an_api_page_for_every_module_in_floor_order():
     for module in MAP:
         text = (book / "api" / f"{module}.md").read_text()
         assert re.findall(r"automodule:: (\S+)", text) == [f"ddmr.{module}"], module
+
+
+def _book_conf():
+    spec = importlib.util.spec_from_file_location("book_conf", DDMR.parent / "book" / "conf.py")
+    conf = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(conf)
+    return conf
+
+
+def test_the_api_pages_show_plain_docstrings_as_prose_and_tables_as_written():
+    # before: every docstring not in numpydoc's format (each constant's #: comment, each property
+    # and module docstring) was one literal block, and the constants' showed as 138 empty boxes
+    conf = _book_conf()
+    constant = ["The settling criterion: position error below 2 cm, |phi_e| below 0.02 rad."]
+    conf._prose(None, "data", "ddmr.metrics.SETTLE", 0.02, {}, constant)
+    assert constant == [r"The settling criterion: position error below 2 cm, \|phi\_e\| below "
+                        r"0.02 rad.", ""]
+    napoleon_made = ["", ":type: The settling criterion"]       # what napoleon does to it ...
+    conf._kept(None, "data", "ddmr.metrics.SETTLE", 0.02, {}, napoleon_made)
+    assert napoleon_made == constant                            # ... is undone
+    module = ["Run metrics.", "", "grid_extreme(t, values)    the grid point where it is largest",
+              "settle_time(run)           the time after which the run stays inside", "",
+              ">>> 1 + 1", "2"]
+    conf._prose(None, "module", "ddmr.metrics", None, {}, module)
+    assert module == ["Run metrics.", "", ".. code-block:: text", "",
+                      "    grid_extreme(t, values)    the grid point where it is largest",
+                      "    settle_time(run)           the time after which the run stays inside",
+                      "", ">>> 1 + 1", "2", ""]
+    numpydoc = ["A run.", "", "Parameters", "----------", "t : float", "    The time."]
+    kept = list(numpydoc)
+    conf._prose(None, "function", "ddmr.f", None, {}, kept)
+    assert kept == numpydoc                                     # napoleon's to read
