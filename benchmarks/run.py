@@ -15,8 +15,9 @@ batch        ddmr.batch.simulate_batch() of 1000 runs against a loop of single
 notebooks    every notebook of the project (the Makefile's list) executed with nbclient, each in
              a fresh kernel, in a temporary copy of the repository (so the repository is left
              untouched), against notebooks that only import what each of ours imports.
-symbolic     building the model (10)-(11) and the law (27) and lambdifying them, in a fresh
-             process (ddmr.numeric, disk cache warm; and with the cache off).
+symbolic     the generated functions of simulate() in a fresh process: from the committed
+             ddmr/generated.py, and built in memory from the symbolic model and law (what an
+             edited ddmr costs: a copy of ddmr whose sources no longer match the module).
 fresh setup  a clone of HEAD with empty caches: the venv (uv), a first make test, a second one.
 """
 from __future__ import annotations
@@ -43,8 +44,9 @@ import numpy as np
 import scipy
 
 import reference_rhs
-from ddmr import numeric
 from ddmr import simulation as ddmr_simulation
+from ddmr.layout import STATE_NAMES
+from ddmr.scenario import Start
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results.json"
@@ -155,13 +157,10 @@ def machine():
     }
 
 
-def profile_summary(func, names=None, top=8):
+def profile_summary(func, top=8):
     """cProfile of one call of func: total, the share inside scipy's solve_ivp, the top functions
-    by own time (cProfile slows Python-level code, so read the shares, not the seconds).
-
-    names: {code filename: label} for generated functions ("<lambdifygenerated-N>").
-    """
-    names = names or {}
+    by own time (cProfile slows Python-level code, so read the shares, not the seconds).  The
+    generated functions are named by ddmr/generated.py's names (stage_..._math, ...)."""
     profiler = cProfile.Profile()
     profiler.enable()
     func()
@@ -175,8 +174,6 @@ def profile_summary(func, names=None, top=8):
 
     def where(key):
         path, line, name = key
-        if path in names:
-            return f"{names[path]} (lambdified)"
         return f"{pathlib.Path(path).name}:{line}({name})" if line else name
 
     return {"profiled_seconds": total, "share_in_solve_ivp": in_ivp / total,
@@ -186,28 +183,16 @@ def profile_summary(func, names=None, top=8):
 
 # --- single run --------------------------------------------------------------------------------
 
-def generated_names():
-    """{code filename: "numeric.<function>"} of the main scenario's generated functions."""
-    names = {}
-    for backend in ("math", "numpy"):
-        functions = numeric.loop_functions("corrected", "corrected", "C", backend)
-        for field in functions.__dataclass_fields__:
-            code = getattr(getattr(functions, field), "__code__", None)
-            if code is not None:
-                names[code.co_filename] = f"numeric.{field} ({backend})"
-    return names
-
-
 def bench_single_run(repeats=SINGLE_RUN_REPEATS):
     """ddmr's main-scenario simulate() against the hand-written reference, alternating."""
-    sim = ddmr_simulation.simulate()  # builds and caches ddmr's numeric functions (not timed)
+    sim = ddmr_simulation.simulate()  # loads the generated functions once (not timed)
     grid = np.array(sim.t)
     reference = reference_rhs.simulate(grid)
     deviation = np.max(np.abs(reference - sim.state().T), axis=1)
     worst = float(deviation.max())
     assert worst < SINGLE_RUN_TOLERANCE, (
         f"the reference and ddmr disagree by {worst:.3g} (> {SINGLE_RUN_TOLERANCE:g}): "
-        f"{dict(zip(ddmr_simulation.STATE_NAMES, deviation))}")
+        f"{dict(zip(STATE_NAMES, deviation))}")
     ours, theirs = alternate(ddmr_simulation.simulate, lambda: reference_rhs.simulate(grid), repeats)
     ratios = [a / b for a, b in zip(ours, theirs)]
     return {
@@ -218,11 +203,11 @@ def bench_single_run(repeats=SINGLE_RUN_REPEATS):
             "ddmr_best_seconds": min(ours), "reference_best_seconds": min(theirs),
             "ddmr_seconds": spread(ours), "reference_seconds": spread(theirs),
             "rhs_evaluations": sim.settings["n_rhs"], "output_points": int(grid.size),
-            "max_deviation_per_state": dict(zip(ddmr_simulation.STATE_NAMES, map(float, deviation))),
+            "max_deviation_per_state": dict(zip(STATE_NAMES, map(float, deviation))),
             "what_is_timed": "ddmr.simulation.simulate() with its defaults (integration on a 1 ms "
                              "grid and the signals u, tau, q_e, e on it) against "
                              "reference_rhs.simulate(t_eval=the same grid) (states only)",
-            "profile_of_ddmr": profile_summary(ddmr_simulation.simulate, generated_names()),
+            "profile_of_ddmr": profile_summary(ddmr_simulation.simulate),
         },
     }
 
@@ -250,15 +235,15 @@ def bench_batch(repeats=BATCH_REPEATS):
     from ddmr import TABLE_I, batch
 
     starts = batch_starts(BATCH_RUNS)
-    record = ddmr_simulation.STATE_NAMES
+    record = STATE_NAMES
 
     def run_batch():
-        return batch.simulate_batch(TABLE_I, pose0=tuple(starts), record=record)
+        return batch.simulate_batch(TABLE_I, start=Start(pose=tuple(starts)), record=record)
 
-    grid = np.array(run_batch().t)  # also builds and caches the batch's functions (not timed)
+    grid = np.array(run_batch().t)  # also loads the batch's functions once (not timed)
 
     def run_loop():
-        return [ddmr_simulation.simulate(pose0=tuple(starts[:, i]), t_eval=grid)
+        return [ddmr_simulation.simulate(start=Start(pose=tuple(starts[:, i])), t_eval=grid)
                 for i in range(LOOP_RUNS)]
 
     result, singles = run_batch(), run_loop()
@@ -284,9 +269,9 @@ def bench_batch(repeats=BATCH_REPEATS):
                          if isinstance(v, (int, float, str, bool)) or v is None},
             "max_deviation_over": f"every state of the {LOOP_RUNS} looped runs on the batch's "
                                   f"output grid ({grid.size} points)",
-            "what_is_timed": f"ddmr.batch.simulate_batch(TABLE_I, pose0=<{BATCH_RUNS} starts>, "
-                             f"record=STATE_NAMES) against ddmr.simulation.simulate(pose0=start, "
-                             f"t_eval=the batch's grid) in a loop",
+            "what_is_timed": f"ddmr.batch.simulate_batch(TABLE_I, start=Start(pose=<{BATCH_RUNS} "
+                             f"starts>), record=STATE_NAMES) against ddmr.simulation.simulate("
+                             f"start=Start(pose=start), t_eval=the batch's grid) in a loop",
         },
     }
 
@@ -297,33 +282,36 @@ BUILD_SCRIPT = r"""
 import json, time
 start = time.perf_counter()
 import numpy, scipy.integrate, sympy
-from ddmr import TABLE_I, simulation
+from ddmr import TABLE_I, codegen, numeric
 imported = time.perf_counter()
-simulation._loop(TABLE_I, "C", "corrected", "corrected")  # what simulate() needs, scalar and arrays
+for backend in ("math", "numpy"):   # what simulate() needs: the scalar loop and the arrays
+    numeric.loop_functions(backend=backend).arguments(TABLE_I)
 built = time.perf_counter()
-print(json.dumps({"import": imported - start, "build": built - imported}))
+print(json.dumps({"import": imported - start, "build": built - imported,
+                  "committed": codegen.current()}))
 """
 
 
-def _fresh_builds(repeats, cache):
-    """(builds, imports, processes) of BUILD_SCRIPT in fresh processes; cache: "warm" (a cache
-    folder filled by a first, untimed process) or "off" (DDMR_CACHE=off: the symbolic build)."""
-    folder = tempfile.mkdtemp(prefix="ddmr-bench-cache-")
+def _fresh_builds(repeats, committed):
+    """(builds, imports, processes) of BUILD_SCRIPT in fresh processes: with the committed
+    ddmr/generated.py (what every process does), or in a copy of ddmr whose sources no longer
+    match it (a comment added to ddmr/codegen.py: the functions are built in memory)."""
+    folder = pathlib.Path(tempfile.mkdtemp(prefix="ddmr-bench-build-"))
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env["DDMR_CACHE_DIR"] = folder
-    if cache == "off":
-        env["DDMR_CACHE"] = "off"
-    else:
-        subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env, check=True,
-                       capture_output=True)
+    if not committed:
+        shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+        with open(folder / "ddmr" / "codegen.py", "a") as source:
+            source.write("# an edit: the sources no longer match ddmr/generated.py\n")
+        env["PYTHONPATH"] = str(folder)
     builds, imports, processes = [], [], []
     try:
         for _ in range(repeats):
             start = time.perf_counter()
-            out = subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=ROOT, env=env,
+            out = subprocess.run((sys.executable, "-c", BUILD_SCRIPT), cwd=folder, env=env,
                                  capture_output=True, text=True, check=True)
             processes.append(time.perf_counter() - start)
             parts = json.loads(out.stdout.strip().splitlines()[-1])
+            assert parts["committed"] == committed, parts
             builds.append(parts["build"])
             imports.append(parts["import"])
     finally:
@@ -332,20 +320,21 @@ def _fresh_builds(repeats, cache):
 
 
 def bench_symbolic(repeats=SYMBOLIC_REPEATS):
-    """Fresh processes: import, then get the generated functions of the main scenario, from a
-    warm cache (what every kernel and test worker does after the first) and from nothing."""
-    warm, imports, processes = _fresh_builds(repeats, "warm")
-    cold, _, _ = _fresh_builds(repeats, "off")
+    """Fresh processes: import, then get the generated functions of the main scenario, from the
+    committed module (what every kernel and test worker does) and built in memory."""
+    committed, imports, processes = _fresh_builds(repeats, committed=True)
+    in_memory, _, _ = _fresh_builds(repeats, committed=False)
     return {
-        "symbolic_build_seconds": min(warm),
-        "symbolic_build_seconds_noise": spread(warm),
-        "symbolic_build_cold_seconds": min(cold),
+        "symbolic_build_seconds": min(committed),
+        "symbolic_build_seconds_noise": spread(committed),
+        "symbolic_build_cold_seconds": min(in_memory),
         "symbolic_build": {
             "what_is_timed": "ddmr.numeric.loop_functions() for simulate() (scalar and arrays) in "
-                             "a fresh process, with ddmr.numeric's disk cache warm; beside it the "
-                             "same with the cache off (the symbolic model and law built from "
-                             "nothing and lambdified); imports excluded, given beside",
-            "cold_seconds": spread(cold), "import_seconds": spread(imports),
+                             "a fresh process, from the committed ddmr/generated.py; beside it the "
+                             "same built in memory from the symbolic model and law (in a copy of "
+                             "ddmr whose sources no longer match the module); imports excluded, "
+                             "given beside",
+            "cold_seconds": spread(in_memory), "import_seconds": spread(imports),
             "whole_process_seconds": spread(processes)},
     }
 
@@ -353,13 +342,12 @@ def bench_symbolic(repeats=SYMBOLIC_REPEATS):
 # --- a fresh clone -----------------------------------------------------------------------------
 
 def bench_fresh_setup():
-    """A clone of HEAD in a temporary folder, with empty uv, pip and ddmr caches (a new machine):
+    """A clone of HEAD in a temporary folder, with empty uv and pip caches (a new machine):
     the seconds to build .venv, to a first green `make test`, and of a second `make test` (the
     venv in place, the caches warm: what a developer waits for)."""
     folder = pathlib.Path(tempfile.mkdtemp(prefix="ddmr-bench-clone-"))
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    env.update(UV_CACHE_DIR=str(folder / "uv-cache"), PIP_NO_CACHE_DIR="1",
-               DDMR_CACHE_DIR=str(folder / "ddmr-cache"))
+    env.update(UV_CACHE_DIR=str(folder / "uv-cache"), PIP_NO_CACHE_DIR="1")
     clone = folder / "clone"
     try:
         start = time.perf_counter()

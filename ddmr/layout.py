@@ -19,6 +19,7 @@ import math
 import numbers
 import operator
 from collections.abc import Mapping, Sequence
+from math import isfinite
 
 import numpy as np
 
@@ -134,7 +135,7 @@ def arguments(state, values):
     >>> arguments(range(10), ReferenceValues(2.0, 1.0, 0.0, 0.0))
     (0, 1, 2, 3, 4, 7, 8, 9, 2.0, 1.0, 0.0, 0.0)
     """
-    return _state_arguments(state) + tuple(values)
+    return _state_arguments(state) + values   # a ReferenceValues is a tuple
 
 
 # --- the reference's values ---------------------------------------------------------------------
@@ -194,6 +195,8 @@ def check_reference(reference, t=0.0):
     if not callable(reference):
         raise ValueError(f"reference must be callable t -> {_REFERENCE_TEXT}, got {reference!r}")
     value = reference(t)
+    if _four_floats(value):   # the common case, fast (ddmr.batch checks every stage's value)
+        return tuple.__new__(ReferenceValues, value)
     problem = _reference_problem(value)
     if problem:
         raise ValueError(f"reference must return 4 finite numbers {_REFERENCE_TEXT}, in that "
@@ -201,13 +204,23 @@ def check_reference(reference, t=0.0):
     return ReferenceValues._make(float(item) for item in value)
 
 
+def _four_floats(value):
+    """Whether value is a tuple of 4 finite floats (what paper_reference returns): the fast check
+    of the common case; anything else goes through _reference_problem."""
+    if type(value) is not tuple or len(value) != 4:
+        return False
+    v_r, omega_r, v_r_dot, omega_r_dot = value
+    return (type(v_r) is float and type(omega_r) is float and type(v_r_dot) is float
+            and type(omega_r_dot) is float and isfinite(v_r) and isfinite(omega_r)
+            and isfinite(v_r_dot) and isfinite(omega_r_dot))
+
+
 def reference_at(reference, t, state):
     """reference(t) during a run in `state` (STATE_NAMES order), as ReferenceValues; a value that
     is not 4 finite numbers stops the run with a SimulationError naming t and the value."""
     value = reference(t)
-    if type(value) is tuple and len(value) == 4 and all(type(item) is float for item in value) \
-            and all(map(math.isfinite, value)):   # the common case (paper_reference), fast
-        return ReferenceValues._make(value)
+    if _four_floats(value):   # the common case, fast
+        return tuple.__new__(ReferenceValues, value)
     problem = _reference_problem(value)
     if problem:
         raise SimulationError(describe(t, state, f"the reference returned {problem} (it must "

@@ -23,7 +23,8 @@ from .codegen import LoopConfig
 from .control import wrap_angle
 from .layout import (INDEX, KINEMATIC, LAW, LAW_OUTPUTS, REFERENCE_POSE, SIGNAL_NAMES, STAGE,
                      STATE_LIMIT, STATE_NAMES, TORQUES, VELOCITY, ReferenceValues, SimulationError,
-                     arguments, check_reference, check_start, describe, positions, reference_at)
+                     arguments, check_reference, check_start, describe, picker, positions,
+                     reference_at)
 from .parameters import TABLE_I, robot_parameters
 from .scenario import T_FINAL, Start, paper_reference
 
@@ -319,13 +320,20 @@ def _checked(params, reference, t_final, start, loop):
     return t_final, [state[name] for name in STATE_NAMES]
 
 
+#: Where SIGNAL_NAMES come from: the law's outputs, the torques it commands (applied as such in
+#: one run) and the reference's velocities, in this order (stage_signals).
+_SIGNAL_SOURCES = LAW_OUTPUTS + ("tau_R", "tau_L", "v_r", "omega_r")
+_signals_in_order = picker(SIGNAL_NAMES, _SIGNAL_SOURCES)
+_PHI_E = SIGNAL_NAMES.index("phi_e")
+
+
 def stage_signals(stage_out, values):
     """SIGNAL_NAMES from the outputs of a stage function (scalars or arrays) and the reference's
-    values (ReferenceValues)."""
-    signal = dict(zip(LAW_OUTPUTS, stage_out[LAW]))
-    signal.update(zip(("tau_R", "tau_L"), stage_out[TORQUES]))   # commanded: applied as such
-    signal.update(phi_e=wrap_angle(signal["phi_e"]), v_r=values.v_r, omega_r=values.omega_r)
-    return tuple(signal[name] for name in SIGNAL_NAMES)
+    values (ReferenceValues), phi_e modulo 2 pi."""
+    signals = list(_signals_in_order((*stage_out[LAW], *stage_out[TORQUES], values.v_r,
+                                      values.omega_r)))
+    signals[_PHI_E] = wrap_angle(signals[_PHI_E])
+    return signals
 
 
 def _signals_on_grid(functions, reference, times, states):
@@ -339,8 +347,16 @@ def _signals_on_grid(functions, reference, times, states):
 def _reference_on_grid(reference, times, states):
     """reference(t) at every output time as ReferenceValues of arrays, each value checked as in
     the right-hand side (the integrator may never have called the reference at an output time)."""
-    rows = [reference_at(reference, ti, s) for ti, s in zip(times, np.asarray(states).T)]
-    return ReferenceValues._make(np.array(rows, dtype=float).T)
+    values = [reference(ti) for ti in times]
+    try:   # the common case at once: every value 4 finite floats
+        table = np.array(values)
+        good = table.dtype == float and table.shape == (len(times), 4) and np.isfinite(table).all()
+    except (TypeError, ValueError):   # values of different lengths, or not numbers
+        good = False
+    if not good:   # one by one, naming the first bad value and its time (SimulationError)
+        table = np.array([reference_at(lambda _: value, ti, s)
+                          for ti, s, value in zip(times, np.asarray(states).T, values)])
+    return ReferenceValues._make(table.T)
 
 
 # --- the continuous loop --------------------------------------------------------------------------
@@ -597,8 +613,8 @@ def _held_torque_step(functions, reference, h, substeps):
                                 functions.scalar.nu_dot)
     plant, nu_args = functions.arguments.plant, functions.arguments.nu
     tableau = tableaus.rk4()
-    kinematic, velocity, reference_pose = (positions(KINEMATIC), positions(VELOCITY),
-                                           positions(REFERENCE_POSE))
+    in_state_order = picker(STATE_NAMES, KINEMATIC + VELOCITY + REFERENCE_POSE)
+    velocity = positions(VELOCITY)
     heading, heading_r = INDEX["phi"], INDEX["phi_r"]
 
     def advance(t, s, tau_R, tau_L):
@@ -606,9 +622,9 @@ def _held_torque_step(functions, reference, h, substeps):
             (now,), (rate,) = blocks, rates_out
             values = reference_at(reference, t, now)
             nu = now[velocity]   # (v, omega), as the generated functions take them
-            rate[kinematic] = rates(now[heading], *nu, *plant)
-            rate[velocity] = nu_dot(*nu, tau_R, tau_L, *nu_args)
-            rate[reference_pose] = ref_rates(now[heading_r], values.v_r, values.omega_r)
+            rate[:] = in_state_order((*rates(now[heading], *nu, *plant),
+                                      *nu_dot(*nu, tau_R, tau_L, *nu_args),
+                                      *ref_rates(now[heading_r], values.v_r, values.omega_r)))
 
         try:
             with np.errstate(over="ignore", invalid="ignore"):  # checked at the next sample
