@@ -1,36 +1,36 @@
 """ddmr: the model, controller and simulation of Mao and Dai's two-wheeled robot.
 
-The entry points and the records they take are importable from ddmr itself, each loaded on first
-use (a derivation that needs only the symbolic model does not import SciPy, and nothing but the
-MuJoCo closed loop needs MuJoCo):
+The entry points and the records they take are importable from ddmr itself, each
+loaded on first use (a derivation that needs only the symbolic model does not
+import SciPy, and nothing but the MuJoCo closed loop needs MuJoCo):
 
 >>> import ddmr
 >>> sim = ddmr.simulate()        # Sec. V's main scenario, Table I
 >>> round(ddmr.key_numbers(sim)["tau_L_0"]["value"], 3)
 6.726
->>> printed = ddmr.simulate(loop=ddmr.LoopConfig(law="printed"), t_final=0.1)
+>>> printed = ddmr.simulate(loop=ddmr.LoopConfig(law="printed"))
 
-  simulate, simulate_sampled,    one closed loop (ddmr.simulation), with its options
-  evaluate, Simulation,          Solver (solve_ivp's) and Sampling (the sampled law's)
-  Solver, Sampling
-  simulate_batch, BatchResult,   many closed loops at once (ddmr.batch), with its options
-  FixedStep, Torques             FixedStep (the tableau, the steps) and Torques (limit, disturbance)
-  Start                          where a run starts: poses and velocity (ddmr.scenario)
-  LoopConfig                     the law, the error pose, the plant's point (ddmr.codegen)
+  simulate, simulate_sampled,    one closed loop (ddmr.simulation), with options
+  evaluate, Simulation,          of solve_ivp (Solver) and of the sampled law
+  Solver, Sampling               (Sampling)
+  simulate_batch, BatchResult,   many closed loops at once (ddmr.batch), with the
+  FixedStep, Torques             steps (FixedStep) and the torques' limit (Torques)
+  Start                          where a run starts: poses, speed (ddmr.scenario)
+  LoopConfig                     the law, error pose, plant point (ddmr.codegen)
   SimulationError                a run that blew up or was given up (ddmr.layout)
   key_numbers                    the numbers Sec. V is compared on (ddmr.summary)
   settle_time                    when a run settles (ddmr.metrics)
   closed_loop_run                the closed loop in MuJoCo (ddmr.contact_model)
   TABLE_I, RobotParameters       the robot and its gains (ddmr.parameters)
 
-Every formula and number the notebooks use lives here once.  The modules, ground floor first
-(each imports only modules above it in this list):
+Every formula and number the notebooks use lives here once.  The modules, ground
+floor first (each imports only modules above it in this list):
 
 files             atomic file writes: a temporary file, renamed onto the target
-checks            input checks (ValueError naming the argument; TypeError for a wrong type)
+checks            input checks (ValueError naming the argument, TypeError a type)
 formatting        numbers rounded to significant figures, as printed and published
-layout            the loop's state, a reference's values, the generated functions' arguments
-parameters        Table I (TABLE_I), the RobotParameters dataclass, the one robot check
+layout            the loop's state, reference values, generated code's arguments
+parameters        Table I (TABLE_I), RobotParameters, the one robot check
 symbols           the SymPy symbols shared by every derivation
 scenario          Sec. V's reference and start (Start), stated once
 paper             the numbers and shapes Sec. V quotes, typed once as printed
@@ -41,11 +41,11 @@ point_a_control   a law under which the paper's point A tracks (beyond the paper
 display           derivations shown as LaTeX; where two expressions differ
 calculus          identities modulo sin^2 + cos^2 = 1, derivatives along (15)
 tableaus          Runge-Kutta tableaus (DOP853, RK4), their sources, the one step
-codegen           the loop's configurations, expressions and generated code, its hash
-generated         the loop's generated functions, as codegen wrote them (do not edit)
+codegen           the loop's configurations and generated code, and its hash
+generated         the loop's generated functions, written by codegen (never edited)
 numeric           the one numeric layer: the model and the law as fast functions
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
-simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate(), its record
+simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate()
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
 metrics           run metrics: extremes, settling times
 batch             many closed loops at once, as numpy arrays

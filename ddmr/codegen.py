@@ -48,7 +48,7 @@ from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, u1, u2, v, x, 
 
 __all__ = ["LAWS", "LoopConfig", "configurations", "BACKENDS", "Arguments", "stage_arguments",
            "LINEARISED_ARGS", "ROLES", "LOOP_ROLES", "function_name", "function_source",
-           "GENERATED", "sources", "source_hash", "current", "functions", "module_text", "write",
+           "sources", "source_hash", "current", "functions", "module_text", "write",
            "main"]
 
 # --- the configurations ---------------------------------------------------------------------------
@@ -347,8 +347,7 @@ def _compile(sources):
 # --- the committed module and the hash of its sources ---------------------------------------------
 
 _HERE = pathlib.Path(__file__).resolve().parent
-#: The committed module the generator writes.
-GENERATED = _HERE / "generated.py"
+_GENERATED = _HERE / "generated.py"   # the committed module the generator writes
 
 
 def _imports(module):
@@ -451,9 +450,11 @@ def module_text(source_hash_=None):
     return head + "".join(f"\n\n{source.rstrip()}\n" for source in seen.values())
 
 
-def write(path=GENERATED):
-    """Write module_text() to path atomically, unless a source changed since ddmr was imported
-    or while the module was generated (then RuntimeError, naming it, and nothing written)."""
+def write(path=None):
+    """Write module_text() to path (default ddmr/generated.py) atomically, unless a source
+    changed since ddmr was imported or while the module was generated (then RuntimeError,
+    naming it, and nothing written)."""
+    path = _GENERATED if path is None else path
     names = sources()
     before = source_hash(names)
     changed = _changed_since_import(names)

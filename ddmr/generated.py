@@ -56,7 +56,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = 'ce6bd6f9a743de7ad7005e1ed0876bf6'
+SOURCE_HASH = '49d4a9ba6abc2dc6c6d4b8ff3ece7179'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 

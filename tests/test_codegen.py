@@ -51,7 +51,7 @@ def test_the_committed_module_is_current_in_this_checkout():
 
 @pytest.mark.slow   # the symbolic build of every configuration: about 25 s
 def test_the_generator_writes_the_committed_module_again():
-    assert codegen.module_text() == codegen.GENERATED.read_text(), (
+    assert codegen.module_text() == (ROOT / "ddmr" / "generated.py").read_text(), (
         "ddmr/generated.py is not what the generator writes from today's sources: run make generate")
 
 
