@@ -1,6 +1,11 @@
 """ddmr.stability and the closed loop of ddmr.control in the error coordinates: the linearised
-loop, its monodromy matrix two ways, and the refusals (derivations/07 holds the proof)."""
+loop, its monodromy matrix two ways, the region certificate of derivations/07 and the numbers
+figures/key_numbers.json publishes from it, each held against a route of its own here, and the
+refusals (derivations/07 holds the proof)."""
+import json
 import math
+import pathlib
+import re
 
 import numpy as np
 import pytest
@@ -9,9 +14,16 @@ import sympy as sp
 
 from ddmr import TABLE_I, control, numeric, stability
 from ddmr.checks import PERTURBATION
-from ddmr.reproduction import FLOQUET_DEFINITIONS, floquet_key_numbers
+from mpmath import iv
+
+from ddmr.plotting import checkout_figures_dir
 from ddmr.simulation import simulate
+from ddmr.summary import (FLOQUET_DEFINITIONS, FLOQUET_DIGITS, STABILITY_DEFINITIONS,
+                          STABILITY_DIGITS, floquet_key_numbers, stability_key_numbers)
+from ddmr.formatting import round_significant
 from ddmr.symbols import k1, k2, k3, k4
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 GAINS = (TABLE_I.k1, TABLE_I.k2, TABLE_I.k3, TABLE_I.k4)
 
@@ -76,6 +88,19 @@ def test_monodromy_of_a_varying_reference_obeys_liouville():
         return (2.0 + math.cos(4 * math.pi * time), 2.0 + math.sin(4 * math.pi * time), 0.0, 0.0)
     floquet = stability.monodromy(TABLE_I, reference, period)
     assert np.linalg.det(floquet.matrix) == pytest.approx(math.exp(-period * sum(GAINS)), rel=1e-8)
+    liouville = stability.liouville_determinant(TABLE_I, reference, period)
+    assert liouville == pytest.approx(np.prod(floquet.multipliers).real, rel=1e-8)
+
+
+def test_the_module_quotes_the_product_of_the_multipliers_only_as_computed():
+    # a product of all five multipliers typed into the text (once 2.7e-96) must be Liouville's
+    text = pathlib.Path(stability.__file__).read_text()
+    typed = re.findall(r"(\d\.\d+)e-(9\d)\b", text)
+    computed = stability.liouville_determinant()
+    assert typed, "the module should show the product of the multipliers (its example)"
+    for mantissa, power in typed:
+        assert f"{float(mantissa) * 10.0 ** -int(power):.{len(mantissa) - 2}e}" == (
+            f"{computed:.{len(mantissa) - 2}e}"), (mantissa, power, computed)
 
 
 def test_the_paper_reference_multipliers_do_not_depend_on_the_start_of_the_period():
@@ -129,3 +154,178 @@ def test_floquet_key_numbers_have_the_form_of_the_key_numbers():
     assert 0 < radius < 1 and exponent == pytest.approx(math.log(radius) / (2 * math.pi))
     assert {e["unit"] for e in numbers.values()} == {"1", "1/s"}
     assert all(e["paper_value"] is None and e["definition"] for e in numbers.values())
+
+
+# --- the published numbers, against routes of their own -------------------------------------
+
+def published():
+    return json.loads((checkout_figures_dir(ROOT) / "key_numbers.json").read_text())
+
+
+def typed_A(time, gains=GAINS):
+    """A(t) of Sec. V's reference as derivations/07 prints it: S(t) - diag(k1, 0, k2, k3, k4)."""
+    g1, g2, g3, g4 = gains
+    v, w = 2.0, 2.0 + math.sin(time)
+    return np.array([[-g1, w, 0, 1, 0], [-w, 0, v, 0, 0], [0, -v, -g2, 0, 1], [-1, 0, 0, -g3, 0],
+                     [0, 0, -1, 0, -g4]])
+
+
+def magnus_monodromy(steps=1000, period=2 * math.pi):
+    """Phi(2 pi, 0) as a product of exponentials: the 4th-order Magnus method (two Gauss nodes)."""
+    h, node = period / steps, math.sqrt(3) / 6
+    Phi = np.eye(5)
+    for i in range(steps):
+        a1, a2 = typed_A((i + 0.5 - node) * h), typed_A((i + 0.5 + node) * h)
+        omega = h / 2 * (a1 + a2) + math.sqrt(3) / 12 * h**2 * (a2 @ a1 - a1 @ a2)
+        Phi = scipy.linalg.expm(omega) @ Phi
+    return Phi
+
+
+@pytest.mark.slow
+def test_the_published_floquet_numbers_are_those_of_a_magnus_product():
+    # not DOP853 on ddmr's generated A(t): exponentials of the printed A(t); a halved step
+    # changes the radius by less than 1e-8 of itself, far below the 4 figures published
+    radius = np.abs(np.linalg.eigvals(magnus_monodromy())).max()
+    file = published()
+    assert round_significant(radius, FLOQUET_DIGITS) == file["floquet_spectral_radius"]["value"]
+    exponent = math.log(radius) / (2 * math.pi)
+    assert round_significant(exponent, FLOQUET_DIGITS) == file["floquet_slowest_exponent"]["value"]
+
+
+def W_dot_function(mu, v_r=2.0):
+    """W' along the closed loop for a reference of constant speed v_r, derived here from
+    ddmr.control's loop and W = |eps|^2/2 + mu v_r y_e phi_e as 07 prints it: f(eps..., omega_r)."""
+    state = sp.Matrix(control.ERROR_STATE)
+    W = (state.T * state)[0] / 2 + mu * control.v_r * control.y_e * control.phi_e
+    rate = (sp.Matrix([W]).jacobian(state) * sp.Matrix(control.closed_loop()))[0]
+    w = sp.Symbol("w")
+    values = {control.v_r: v_r, control.omega_r: w, k1: GAINS[0], k2: GAINS[1], k3: GAINS[2],
+              k4: GAINS[3]}
+    return sp.lambdify([*state, w], sp.expand(rate.xreplace(values)), "numpy")
+
+
+def ball(radius, n, seed):
+    """n points spread over the ball |eps| <= radius (uniform in direction, the radius
+    weighted to the surface, where the inequality is tightest)."""
+    rng = np.random.default_rng(seed)
+    u = rng.standard_normal((n, 5))
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    return (u * radius * rng.uniform(0, 1, n)[:, None] ** 0.2).T
+
+
+@pytest.mark.slow
+def test_the_published_stability_numbers_do_what_they_claim():
+    file = {k: published()[k]["value"] for k in STABILITY_DEFINITIONS}
+    mu, c, rate = file["stability_mu_star"], file["stability_c"], file["stability_rate_bound"]
+    assert rate == pytest.approx(2 * c / 3, rel=1e-5)
+    # Q(t) >= c at mu*: Q of the printed W' along the linearised loop, over omega_r in [1, 3]
+    for w in np.linspace(1, 3, 201):
+        Q = np.array([[5, 0, mu * 2 * w / 2, 0, 0], [0, mu * 4, 10 * mu * 2 / 2, 0, -mu * 2 / 2],
+                      [mu * 2 * w / 2, 10 * mu * 2 / 2, 10 - mu * 4, 0, 0], [0, 0, 0, 10, 0],
+                      [0, -mu * 2 / 2, 0, 0, 10]])
+        assert np.linalg.eigvalsh(Q).min() >= c * (1 - 1e-5), w
+    # W' <= -(c/2) |eps|^2 inside each proved radius, at points spread over the ball
+    W_dot = W_dot_function(mu)
+    for key in ("stability_radius_proved", "stability_radius_certified"):
+        eps = ball(file[key], 20000, seed=1)
+        for w in (1.0, 3.0):   # W' is affine in omega_r
+            assert np.all(W_dot(*eps, w) <= -(c / 2) * (1 - 1e-6) * np.sum(eps**2, axis=0)), key
+    # ... and not just beyond the measured one: the witness of a second search
+    found = stability.measured_radius(samples=3000, seed=7)
+    assert found.radius == pytest.approx(file["stability_radius_measured"], abs=0.005)
+    beyond = 1.001 * np.array(found.witness)
+    assert W_dot(*beyond, found.omega_r) > -(c / 2) * np.sum(beyond**2)
+    assert file["stability_radius_ratio"] == pytest.approx(
+        file["stability_radius_certified"] / file["stability_radius_measured"], rel=2e-3)
+
+
+@pytest.mark.slow
+def test_key_numbers_json_holds_the_stability_numbers_ddmr_computes():
+    computed = stability_key_numbers()
+    file = published()
+    for key, entry in computed.items():
+        assert file[key]["value"] == round_significant(entry["value"], STABILITY_DIGITS[key]), key
+        assert file[key]["unit"] == entry["unit"] and file[key]["definition"] == entry["definition"]
+
+
+def test_stability_key_numbers_have_the_form_of_the_key_numbers():
+    numbers = stability_key_numbers()
+    assert list(numbers) == list(STABILITY_DEFINITIONS) == list(STABILITY_DIGITS)
+    assert all(e["paper_value"] is None and e["definition"] and e["unit"] for e in numbers.values())
+    values = {k: e["value"] for k, e in numbers.items()}
+    assert 0 < values["stability_radius_proved"] < values["stability_radius_certified"] < (
+        values["stability_radius_measured"]), values
+
+
+# --- the region certificate -------------------------------------------------------------------
+
+def test_the_general_certificate_holds_at_points_of_another_box():
+    # references with |v_r| in [0.5, 3], omega_r in [-4, 4], |v_r'| <= 2: Q >= c on the box's
+    # corners and inside, and W' <= -(c/2)|eps|^2 on |eps| <= r at sampled references
+    bounds = stability.ReferenceBounds(0.5, 3.0, -4.0, 4.0, 2.0)
+    cert = stability.certificate(bounds)
+    W_rate, Q = stability.lyapunov_rates()
+    args = [*control.ERROR_STATE, control.v_r, control.omega_r, control.v_r_dot, stability.MU,
+            k1, k2, k3, k4]
+    rate = sp.lambdify(args, W_rate, "numpy")
+    Q_of = sp.lambdify(args[5:], Q, "numpy")
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        v = rng.choice([-1, 1]) * rng.uniform(0.5, 3.0)
+        w, a = rng.uniform(-4, 4), rng.uniform(-2, 2)
+        Q_here = np.array(Q_of(v, w, a, cert.mu, *GAINS), dtype=float)
+        assert np.linalg.eigvalsh(Q_here).min() >= cert.c
+        eps = ball(cert.radius, 200, seed=int(rng.integers(1000)))
+        decrease = -(cert.c / 2) * np.sum(eps**2, axis=0)
+        assert np.all(rate(*eps, v, w, a, cert.mu, *GAINS) <= decrease)
+
+
+def test_the_vertex_matrix_is_W_dot_at_xi_phi_and_sigma_sinc():
+    M = stability.vertex_matrix()
+    W_rate = stability.lyapunov_rates()[0].xreplace({control.v_r_dot: 0})
+    state = sp.Matrix(control.ERROR_STATE)
+    form = (state.T * M * state)[0].xreplace(
+        {stability.XI: control.phi_e, stability.SIGMA: sp.sin(control.phi_e) / control.phi_e})
+    assert sp.simplify(sp.expand(form + W_rate)) == 0
+    for s in (stability.XI, stability.SIGMA, control.omega_r):   # affine in each
+        assert sp.diff(M, s, 2) == sp.zeros(5, 5), s
+
+
+def test_the_interval_test_of_positive_definiteness():
+    exact = [[iv.mpf(2), iv.mpf(-1)], [iv.mpf(-1), iv.mpf(2)]]
+    assert stability._positive_definite(exact)
+    assert not stability._positive_definite([[iv.mpf(1), iv.mpf(2)], [iv.mpf(2), iv.mpf(1)]])
+    # positive definite, but by less than the 53 bits hold: nothing is proved
+    tiny = iv.mpf(1) + iv.mpf("1e-30")
+    assert not stability._positive_definite([[iv.mpf(1), iv.mpf(1)], [iv.mpf(1), tiny]])
+
+
+@pytest.mark.slow
+def test_the_certified_radius_is_proved_and_the_next_is_not():
+    radius = stability.certified_radius()
+    assert stability.region_holds(radius) and not stability.region_holds(radius + 0.01)
+    assert not stability.region_holds(3.1)   # beyond the measured radius: must not be "proved"
+
+
+@pytest.mark.slow
+def test_two_searches_measure_the_same_radius():
+    one, other = stability.measured_radius(), stability.measured_radius(samples=4000, seed=11)
+    assert one.radius == pytest.approx(other.radius, rel=1e-4)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: stability.ReferenceBounds(0.0, 2.0, 1.0, 3.0, 0.0), "v_min must be > 0, got 0.0"),
+    (lambda: stability.ReferenceBounds(3.0, 2.0, 1.0, 3.0, 0.0), "v_min must be <= v_max"),
+    (lambda: stability.ReferenceBounds(2.0, 2.0, 3.0, 1.0, 0.0), "omega_min must be <= omega_max"),
+    (lambda: stability.ReferenceBounds(2.0, 2.0, 1.0, 3.0, -1.0), "v_dot_max must be >= 0"),
+    (lambda: stability.certificate(bounds=(2, 2, 1, 3, 0)), "bounds must be a ReferenceBounds"),
+    (lambda: stability.certified_radius(stability.ReferenceBounds(1.0, 2.0, 1.0, 3.0, 0.0)),
+     "a reference of constant speed"),
+    (lambda: stability.region_holds(4.0), "radius must lie in"),
+    (lambda: stability.measured_radius(samples=5), "samples must be an integer in"),
+    (lambda: stability.certified_radius(kappa=-1.0), "kappa must be > 0"),
+    (lambda: stability.interval_function([], sp.tan(sp.Symbol("s"))), "sin, cos, exp, sqrt, abs"),
+])
+def test_bad_certificate_input_is_refused_by_name(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
