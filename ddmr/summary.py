@@ -6,6 +6,7 @@ readings of Sec. V's text (verdicts, tables) is ddmr.reproduction.
 """
 from __future__ import annotations
 
+import functools
 import warnings
 
 from .formatting import round_significant
@@ -13,10 +14,11 @@ from .metrics import PEAK_WINDOW, settle_time, signal_at, signed_extreme
 from .paper import PAPER_QUOTES, QUOTE_TITLES
 from .parameters import TABLE_I
 from .simulation import ATOL, RTOL
-from .stability import monodromy
+from .stability import certificate, certified_radius, measured_radius, monodromy
 
 __all__ = ["KEY_DEFINITIONS", "paper_value", "paper_text", "key_numbers", "FLOQUET_DEFINITIONS",
-           "floquet_key_numbers", "KEY_NUMBER_DIGITS", "rounded_key_numbers", "FLOQUET_DIGITS",
+           "floquet_key_numbers", "STABILITY_DEFINITIONS", "STABILITY_DIGITS",
+           "stability_key_numbers", "KEY_NUMBER_DIGITS", "rounded_key_numbers", "FLOQUET_DIGITS",
            "published_key_numbers"]
 
 
@@ -176,6 +178,59 @@ def floquet_key_numbers(params=TABLE_I):
             for key, (unit, definition) in FLOQUET_DEFINITIONS.items()}
 
 
+#: What |e| means in the stability numbers: the error eps of derivations/07 in SI units.
+_NORM = ("|e| = sqrt(x_e^2 + y_e^2 + phi_e^2 + e4^2 + e5^2), in m, rad, m/s and rad/s added with "
+         "unit weights (erratum E28)")
+_REFERENCE = "Sec. V's reference (v_r = 2, omega_r = 2 + sin t in [1, 3], v_r' = 0)"
+
+#: Definitions and units of stability_key_numbers(): derivations/07's strict Lyapunov function
+#: W = |e|^2/2 + mu v_r y_e phi_e and the region it proves, published beside key_numbers().
+STABILITY_DEFINITIONS = {
+    "stability_mu_star": ("s/m", f"mu*, the weight of the cross term mu v_r y_e phi_e of W that "
+                                 f"derivations/07's bound gives for {_REFERENCE}"),
+    "stability_c": ("1/s", "c: e^T Q(t) e >= c |e|^2 at mu = mu* for all t (proved), where "
+                           "W' = -e^T Q e along the loop linearised at e = 0"),
+    "stability_rate_bound": ("1/s", "2c/3: |e(t)| <= sqrt(3) |e(t0)| exp(-rate (t - t0)) along "
+                                    "the linearised loop (proved)"),
+    "stability_radius_proved": ("1", f"r of derivations/07's general bound, for every reference "
+                                     f"within the bounds of {_REFERENCE}: W' <= -(c/2) |e|^2 along "
+                                     f"the closed loop wherever |e| <= r, so that {{W <= r^2/4}} is "
+                                     f"forward invariant and exponentially attracting (proved); "
+                                     f"{_NORM}"),
+    "stability_radius_certified": ("1", "the largest multiple of 0.01 on which interval "
+                                        "arithmetic proves W' <= -(c/2) |e|^2, for every "
+                                        "reference of speed |v_r| = 2 with omega_r in [1, 3] "
+                                        "(proved); |e| as in stability_radius_proved"),
+    "stability_radius_measured": ("1", f"the smallest |e| found where W' <= -(c/2) |e|^2 fails, "
+                                       f"for {_REFERENCE} (measured: a search over 2000 "
+                                       f"directions, refined)"),
+    "stability_radius_ratio": ("1", "stability_radius_certified / stability_radius_measured"),
+}
+#: Significant figures of the stability numbers: closed forms in floating point at
+#: KEY_NUMBER_DIGITS; the certified radius is a multiple of 0.01; the measured one agrees to
+#: 1e-4 between searches (tests/test_stability.py), so 3 figures.
+STABILITY_DIGITS = {"stability_mu_star": 6, "stability_c": 6, "stability_rate_bound": 6,
+                    "stability_radius_proved": 6, "stability_radius_certified": 3,
+                    "stability_radius_measured": 3, "stability_radius_ratio": 3}
+
+
+@functools.lru_cache(maxsize=None)
+def _stability_values(params):
+    proved = certificate(params=params)
+    certified, measured = certified_radius(params=params), measured_radius(params=params).radius
+    return (proved.mu, proved.c, proved.rate, proved.radius, certified, measured,
+            certified / measured)
+
+
+def stability_key_numbers(params=TABLE_I):
+    """The stability numbers of Sec. V's reference (ddmr.stability's certificate,
+    certified_radius and measured_radius), in the form of key_numbers(); computed once per
+    parameters in a process (the measurement takes a second or two)."""
+    values = dict(zip(STABILITY_DEFINITIONS, _stability_values(params)))
+    return {key: {"value": values[key], "unit": unit, "definition": definition, "paper_value": None}
+            for key, (unit, definition) in STABILITY_DEFINITIONS.items()}
+
+
 #: Significant figures of the key numbers as published in figures/key_numbers.json (each digit
 #: survives a 100-fold tightening of the tolerances and a second integrator: reproduce/04).
 KEY_NUMBER_DIGITS = 6
@@ -206,9 +261,9 @@ def published_key_numbers(sim):
     Returns
     -------
     dict
-        key_numbers(sim) at KEY_NUMBER_DIGITS significant figures, then floquet_key_numbers()
-        at FLOQUET_DIGITS, in the form of key_numbers() (rounded by
-        ddmr.formatting.round_significant).
+        key_numbers(sim) at KEY_NUMBER_DIGITS significant figures, floquet_key_numbers() at
+        FLOQUET_DIGITS, then stability_key_numbers() at STABILITY_DIGITS, in the form of
+        key_numbers() (rounded by ddmr.formatting.round_significant).
 
     Examples
     --------
@@ -216,6 +271,10 @@ def published_key_numbers(sim):
     >>> published = published_key_numbers(simulate(t_final=0.5))
     >>> published["tau_L_0"]["value"], published["floquet_spectral_radius"]["value"]
     (6.72609, 2.152e-05)
+    >>> [published[k]["value"] for k in ("stability_radius_certified", "stability_radius_measured")]
+    [2.03, 3.06]
     """
+    stability = {key: rounded_key_numbers({key: entry}, STABILITY_DIGITS[key])[key]
+                 for key, entry in stability_key_numbers(sim.params).items()}
     return (rounded_key_numbers(key_numbers(sim))
-            | rounded_key_numbers(floquet_key_numbers(sim.params), FLOQUET_DIGITS))
+            | rounded_key_numbers(floquet_key_numbers(sim.params), FLOQUET_DIGITS) | stability)
