@@ -329,3 +329,66 @@ def test_two_searches_measure_the_same_radius():
 def test_bad_certificate_input_is_refused_by_name(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+# --- the stability result in words: exactly as strong as 07 proves it --------------------------
+
+NOTEBOOK = ROOT / "derivations" / "07_stability_proof.ipynb"
+
+
+def markdown_07():
+    cells = json.loads(NOTEBOOK.read_text())["cells"]
+    return {c["id"]: " ".join("".join(c["source"]).split())
+            for c in cells if c["cell_type"] == "markdown"}
+
+
+def e34_text():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("errata", ROOT / "tools" / "errata.py")
+    errata = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(errata)
+    entry = next(e for e in errata.parse() if e["id"] == "E34")
+    return " ".join(" ".join(entry[k] for k in ("summary", "Corrected", "Impact")).split())
+
+
+#: Wording that says more or less than 07 proves, and why.
+MISSTATED = [
+    ("no rate uniform in the initial time and state",
+     "reads as if a non-uniformity were proved: the argument only gives no uniform rate"),
+    ("not proved: any region of attraction",
+     "07 proves that {V2 < 2, |phi_e| < pi} lies in the region of attraction, and regions of "
+     "uniform exponential convergence"),
+    ("what stays unproved is any region of attraction", "as above"),
+    ("only a simulation can say", "other arguments could; none of 07's covers that start"),
+    ("autonomous systems only", "LaSalle's principle has a version for periodic systems"),
+    ("holds only under a condition on the reference",
+     "(A2) is sufficient, not necessary (a reference turning on the spot is tracked)"),
+]
+
+
+@pytest.mark.parametrize("phrase, why", MISSTATED, ids=[p for p, _ in MISSTATED])
+def test_07_and_e34_say_what_is_proved(phrase, why):
+    texts = {"07": " ".join(markdown_07().values()), "E34": e34_text()}
+    for where, text in texts.items():
+        assert phrase not in text.lower(), f"{where}: {phrase!r}: {why}"
+
+
+def test_07_quotes_the_published_numbers_as_the_file_holds_them():
+    file = {k: v["value"] for k, v in published().items()}
+    text = markdown_07()
+    results, opening = text["md-67"], text["md-0"]
+    mantissa, power = f"{file['floquet_spectral_radius']:.3e}".split("e")
+    assert f"spectral radius ${mantissa}\\times10^{{{int(power)}}}$" in results
+    assert f"slowest exponent ${file['floquet_slowest_exponent']:g}$" in results
+    mu, c = file["stability_mu_star"], file["stability_c"]
+    assert f"$\\mu^* = {mu:.4f}$, $c = {c:.4f}$" in results
+    assert f"$2c/3 = {file['stability_rate_bound']:.4f}$" in results
+    proved, certified = file["stability_radius_proved"], file["stability_radius_certified"]
+    measured, ratio = file["stability_radius_measured"], file["stability_radius_ratio"]
+    assert (f"**proved** {proved:.4f} by the general bound and {certified:.2f} by the interval "
+            f"certificate") in results
+    assert f"**measured** {measured:.3g}" in results and f"proved/measured {ratio:.3g}" in results
+    assert f"the general bound's {proved / measured:.2g})" in results
+    assert (f"gives $r = {proved:.4f}$; an interval-arithmetic certificate for that reference "
+            f"proves {certified:.2f}") in opening
+    assert f"fail at $|\\varepsilon| = {measured:.3g}$ (measured" in opening
