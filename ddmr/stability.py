@@ -833,7 +833,7 @@ def measured_radius(bounds=None, params=TABLE_I, kappa=None, samples=2000, seed=
         first = np.where(ends.any(axis=0), radii[np.argmax(ends, axis=0)], math.inf)
         for start in directions[np.argsort(first, kind="stable")[:STARTS]]:
             found = minimize(first_failure, start, args=(w,), method="Nelder-Mead",
-                             options=dict(xatol=1e-6, fatol=1e-10, maxiter=2000))
+                             options=dict(xatol=1e-5, fatol=1e-8, maxiter=2000))
             radius = first_failure(found.x, w)
             if best is None or radius < best[0]:
                 best = (radius, found.x / np.linalg.norm(found.x), w)
