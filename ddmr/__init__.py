@@ -40,6 +40,7 @@ numeric           the one numeric layer: model and law as fast functions, cached
 closed_loop       one closed-loop run: its record (Simulation), its shared checks
 simulation        the loop integrated: simulate(), simulate_sampled(), evaluate()
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
+region            the strict Lyapunov function near e = 0 and the region it proves
 metrics           run metrics: extremes, settling times
 batch_inputs      simulate_batch's arguments checked: parameters, initial states
 batch             many closed loops at once, as numpy arrays

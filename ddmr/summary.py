@@ -14,7 +14,8 @@ from .metrics import PEAK_WINDOW, settle_time, signal_at, signed_extreme
 from .paper import PAPER_QUOTES, QUOTE_TITLES
 from .parameters import TABLE_I
 from .simulation import ATOL, RTOL
-from .stability import certificate, certified_radius, measured_radius, monodromy
+from .region import certificate, certified_radius, measured_radius
+from .stability import monodromy
 
 __all__ = ["KEY_DEFINITIONS", "paper_value", "paper_text", "key_numbers", "FLOQUET_DEFINITIONS",
            "floquet_key_numbers", "STABILITY_DEFINITIONS", "STABILITY_DIGITS",
@@ -223,7 +224,7 @@ def _stability_values(params):
 
 
 def stability_key_numbers(params=TABLE_I):
-    """The stability numbers of Sec. V's reference (ddmr.stability's certificate,
+    """The stability numbers of Sec. V's reference (ddmr.region's certificate,
     certified_radius and measured_radius), in the form of key_numbers(); computed once per
     parameters in a process (the measurement takes a second or two)."""
     values = dict(zip(STABILITY_DEFINITIONS, _stability_values(params)))

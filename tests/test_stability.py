@@ -12,7 +12,7 @@ import pytest
 import scipy.linalg
 import sympy as sp
 
-from ddmr import TABLE_I, control, numeric, stability
+from ddmr import TABLE_I, control, numeric, region, stability
 from ddmr.checks import PERTURBATION
 from mpmath import iv
 
@@ -231,7 +231,7 @@ def test_the_published_stability_numbers_do_what_they_claim():
         for w in (1.0, 3.0):   # W' is affine in omega_r
             assert np.all(W_dot(*eps, w) <= -(c / 2) * (1 - 1e-6) * np.sum(eps**2, axis=0)), key
     # ... and not just beyond the measured one: the witness of a second search
-    found = stability.measured_radius(samples=3000, seed=7)
+    found = region.measured_radius(samples=3000, seed=7)
     assert found.radius == pytest.approx(file["stability_radius_measured"], abs=0.005)
     beyond = 1.001 * np.array(found.witness)
     assert W_dot(*beyond, found.omega_r) > -(c / 2) * np.sum(beyond**2)
@@ -262,10 +262,10 @@ def test_stability_key_numbers_have_the_form_of_the_key_numbers():
 def test_the_general_certificate_holds_at_points_of_another_box():
     # references with |v_r| in [0.5, 3], omega_r in [-4, 4], |v_r'| <= 2: Q >= c on the box's
     # corners and inside, and W' <= -(c/2)|eps|^2 on |eps| <= r at sampled references
-    bounds = stability.ReferenceBounds(0.5, 3.0, -4.0, 4.0, 2.0)
-    cert = stability.certificate(bounds)
-    W_rate, Q = stability.lyapunov_rates()
-    args = [*control.ERROR_STATE, control.v_r, control.omega_r, control.v_r_dot, stability.MU,
+    bounds = region.ReferenceBounds(0.5, 3.0, -4.0, 4.0, 2.0)
+    cert = region.certificate(bounds)
+    W_rate, Q = region.lyapunov_rates()
+    args = [*control.ERROR_STATE, control.v_r, control.omega_r, control.v_r_dot, region.MU,
             k1, k2, k3, k4]
     rate = sp.lambdify(args, W_rate, "numpy")
     Q_of = sp.lambdify(args[5:], Q, "numpy")
@@ -281,50 +281,50 @@ def test_the_general_certificate_holds_at_points_of_another_box():
 
 
 def test_the_vertex_matrix_is_W_dot_at_xi_phi_and_sigma_sinc():
-    M = stability.vertex_matrix()
-    W_rate = stability.lyapunov_rates()[0].xreplace({control.v_r_dot: 0})
+    M = region.vertex_matrix()
+    W_rate = region.lyapunov_rates()[0].xreplace({control.v_r_dot: 0})
     state = sp.Matrix(control.ERROR_STATE)
     form = (state.T * M * state)[0].xreplace(
-        {stability.XI: control.phi_e, stability.SIGMA: sp.sin(control.phi_e) / control.phi_e})
+        {region.XI: control.phi_e, region.SIGMA: sp.sin(control.phi_e) / control.phi_e})
     assert sp.simplify(sp.expand(form + W_rate)) == 0
-    for s in (stability.XI, stability.SIGMA, control.omega_r):   # affine in each
+    for s in (region.XI, region.SIGMA, control.omega_r):   # affine in each
         assert sp.diff(M, s, 2) == sp.zeros(5, 5), s
 
 
 def test_the_interval_test_of_positive_definiteness():
     exact = [[iv.mpf(2), iv.mpf(-1)], [iv.mpf(-1), iv.mpf(2)]]
-    assert stability._positive_definite(exact)
-    assert not stability._positive_definite([[iv.mpf(1), iv.mpf(2)], [iv.mpf(2), iv.mpf(1)]])
+    assert region._positive_definite(exact)
+    assert not region._positive_definite([[iv.mpf(1), iv.mpf(2)], [iv.mpf(2), iv.mpf(1)]])
     # positive definite, but by less than the 53 bits hold: nothing is proved
     tiny = iv.mpf(1) + iv.mpf("1e-30")
-    assert not stability._positive_definite([[iv.mpf(1), iv.mpf(1)], [iv.mpf(1), tiny]])
+    assert not region._positive_definite([[iv.mpf(1), iv.mpf(1)], [iv.mpf(1), tiny]])
 
 
 @pytest.mark.slow
 def test_the_certified_radius_is_proved_and_the_next_is_not():
-    radius = stability.certified_radius()
-    assert stability.region_holds(radius) and not stability.region_holds(radius + 0.01)
-    assert not stability.region_holds(3.1)   # beyond the measured radius: must not be "proved"
+    radius = region.certified_radius()
+    assert region.region_holds(radius) and not region.region_holds(radius + 0.01)
+    assert not region.region_holds(3.1)   # beyond the measured radius: must not be "proved"
 
 
 @pytest.mark.slow
 def test_two_searches_measure_the_same_radius():
-    one, other = stability.measured_radius(), stability.measured_radius(samples=4000, seed=11)
+    one, other = region.measured_radius(), region.measured_radius(samples=4000, seed=11)
     assert one.radius == pytest.approx(other.radius, rel=1e-4)
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: stability.ReferenceBounds(0.0, 2.0, 1.0, 3.0, 0.0), "v_min must be > 0, got 0.0"),
-    (lambda: stability.ReferenceBounds(3.0, 2.0, 1.0, 3.0, 0.0), "v_min must be <= v_max"),
-    (lambda: stability.ReferenceBounds(2.0, 2.0, 3.0, 1.0, 0.0), "omega_min must be <= omega_max"),
-    (lambda: stability.ReferenceBounds(2.0, 2.0, 1.0, 3.0, -1.0), "v_dot_max must be >= 0"),
-    (lambda: stability.certificate(bounds=(2, 2, 1, 3, 0)), "bounds must be a ReferenceBounds"),
-    (lambda: stability.certified_radius(stability.ReferenceBounds(1.0, 2.0, 1.0, 3.0, 0.0)),
+    (lambda: region.ReferenceBounds(0.0, 2.0, 1.0, 3.0, 0.0), "v_min must be > 0, got 0.0"),
+    (lambda: region.ReferenceBounds(3.0, 2.0, 1.0, 3.0, 0.0), "v_min must be <= v_max"),
+    (lambda: region.ReferenceBounds(2.0, 2.0, 3.0, 1.0, 0.0), "omega_min must be <= omega_max"),
+    (lambda: region.ReferenceBounds(2.0, 2.0, 1.0, 3.0, -1.0), "v_dot_max must be >= 0"),
+    (lambda: region.certificate(bounds=(2, 2, 1, 3, 0)), "bounds must be a ReferenceBounds"),
+    (lambda: region.certified_radius(region.ReferenceBounds(1.0, 2.0, 1.0, 3.0, 0.0)),
      "a reference of constant speed"),
-    (lambda: stability.region_holds(4.0), "radius must lie in"),
-    (lambda: stability.measured_radius(samples=5), "samples must be an integer in"),
-    (lambda: stability.certified_radius(kappa=-1.0), "kappa must be > 0"),
-    (lambda: stability.interval_function([], sp.tan(sp.Symbol("s"))), "sin, cos, exp, sqrt, abs"),
+    (lambda: region.region_holds(4.0), "radius must lie in"),
+    (lambda: region.measured_radius(samples=5), "samples must be an integer in"),
+    (lambda: region.certified_radius(kappa=-1.0), "kappa must be > 0"),
+    (lambda: region.interval_function([], sp.tan(sp.Symbol("s"))), "sin, cos, exp, sqrt, abs"),
 ])
 def test_bad_certificate_input_is_refused_by_name(call, message):
     with pytest.raises(ValueError, match=message):
