@@ -76,11 +76,14 @@ test-book: book
 
 # Mutation testing of the derivations: each mutation of ddmr or of a printed equation,
 # in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
+# Each target is found by the function or step it lives in and its structure
+# (tools/targets.py), so a reformat or a renamed local moves none; a row whose target is gone
+# stops the run, named.
 mutate: $(STAMP)
 	$(PY) tools/mutate.py
 
 # The notebooks' code cells formatted to 86 columns (pyproject's [tool.ruff]); outputs untouched.
-# After a reformat of derivations/, `make mutate` names any target string the formatter moved.
+# A reformat moves no target of `make mutate` (each is found by its structure, not its text).
 format: $(STAMP)
 	$(VENV)/bin/ruff format
 

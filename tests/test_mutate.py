@@ -1,8 +1,12 @@
-"""How `make mutate` finds what it changes (tools/targets.py): by where it lives and its
-structure, so a reformat and a renamed local variable move nothing."""
+"""`make mutate` (tools/mutate.py) and how it finds what it changes (tools/targets.py): each
+target by where it lives and its structure, so a reformat and a renamed local variable move
+nothing; a target gone or found twice stops the run naming its row."""
 import ast
 import doctest
+import json
 import pathlib
+import shutil
+import subprocess
 import sys
 
 import pytest
@@ -11,7 +15,15 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 sys.path.insert(0, str(ROOT / "tools"))   # tools/ is not a package
+import mutate  # noqa: E402
 import targets  # noqa: E402
+
+ROWS = mutate.MUTATIONS + mutate.ERRATUM_CELLS
+
+
+def test_every_target_is_found_once_in_the_tree():
+    assert mutate.check_targets(ROOT, ROWS) == []
+
 
 def test_the_examples_of_targets_hold():
     assert doctest.testmod(targets, optionflags=doctest.ELLIPSIS).failed == 0
@@ -96,3 +108,142 @@ def test_a_replacement_keeps_the_rest_of_the_text_and_follows_renamed_locals():
 def test_a_replacement_that_does_not_fit_is_refused(pattern, replacement, why):
     with pytest.raises(targets.TargetError, match=why):
         targets.replace(SOURCE, "f", pattern, replacement)
+
+
+# --- the rows of make mutate ---------------------------------------------------------------------
+
+def _copy_of_the_tree(tmp_path):
+    shutil.copytree(ROOT / "ddmr", tmp_path / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "derivations").mkdir()
+    for rel in mutate.NB.values():
+        shutil.copy(ROOT / rel, tmp_path / rel)
+    return tmp_path
+
+
+@pytest.mark.parametrize("row, message", [
+    (mutate.M("gone", "ddmr.kinematics:no_such_function", "x", "y", "00_parameters"),
+     "mutation 'gone' (ddmr.kinematics:no_such_function, pattern `x`): the module defines no "
+     "'no_such_function' (it defines: "),
+    (mutate.M("twice", "ddmr.kinematics:point_positions", "d * heading()", "d", "00_parameters"),
+     "mutation 'twice' (ddmr.kinematics:point_positions, pattern `d * heading()`): in "
+     "point_positions: 2 matches (lines "),
+    (mutate.M("moved", "ddmr.kinematics:point_positions", "C = A - 2 * d * heading()", "C = A",
+              "00_parameters"),
+     "mutation 'moved' (ddmr.kinematics:point_positions, pattern `C = A - 2 * d * heading()`): "
+     "in point_positions: no match for `C = A - 2 * d * heading()` (a statement (Assign)); its "
+     "layout and its local names do not matter"),
+    (mutate.M("module", "ddmr.no_such_module:f", "x", "y", "00_parameters"),
+     "mutation 'module' (ddmr.no_such_module:f, pattern `x`): no module ddmr.no_such_module "
+     "(looked for ddmr/no_such_module.py)"),
+    (mutate.E("E0", "05_error_dynamics:no_such_step", "x", "y", "no_such_step"),
+     "mutation 'E0' (05_error_dynamics:no_such_step, pattern `x`): 05_error_dynamics.ipynb has "
+     "no step 'no_such_step' (its steps: "),
+    (mutate.E("E0", "05_error_dynamics:printed_14", "[sp.sin(phi), sp.cos(phi), 9]", "y",
+              "printed_14"),
+     "mutation 'E0' (05_error_dynamics:printed_14, pattern `[sp.sin(phi), sp.cos(phi), 9]`): "
+     "step printed_14's cells: no match"),
+    (mutate.M("place", "kinematics.point_positions", "x", "y", "00_parameters"),
+     "`where` must be 'ddmr.MODULE:QUALNAME' or 'NOTEBOOK:STEP'"),
+])
+def test_a_target_not_found_once_names_its_row_and_what_was_looked_for(row, message):
+    (problem,) = mutate.check_targets(ROOT, [row])
+    assert message in problem
+
+
+def _renamed(source: str, scope_node: ast.AST, old: str, new: str) -> str:
+    """source with every use of the local `old` inside scope_node renamed `new` (by position)."""
+    lines = source.splitlines(keepends=True)
+    spots = sorted(((n.lineno, n.col_offset, n.end_col_offset) for n in ast.walk(scope_node)
+                    if isinstance(n, ast.Name) and n.id == old), reverse=True)
+    for lineno, start, end in spots:
+        line = lines[lineno - 1].encode()
+        assert line[start:end] == old.encode()
+        lines[lineno - 1] = (line[:start] + new.encode() + line[end:]).decode()
+    return "".join(lines)
+
+
+def _normal(text: str, renames=()) -> str:
+    """The tree of text without docstrings (ruff reflows them), renamed names put back."""
+    tree = ast.parse(text)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+            body[0].value.value = ""
+        if isinstance(node, ast.Name):
+            node.id = dict(renames).get(node.id, node.id)
+    return ast.dump(tree)
+
+
+def _target_source(root, row):
+    """(path, text, the scope's node, the match) of a row in the tree under root."""
+    place, _, scope = row.where.partition(":")
+    if place in mutate.NB:
+        nb, indices = mutate._step_cells(root, place, scope)
+        for index in indices:
+            text = "".join(nb["cells"][index]["source"])
+            found = targets.matches(text, None, row.pattern)
+            if found:
+                return (root / mutate.NB[place], index), text, ast.parse(text), found[0]
+    path = mutate.module_path(root, place)
+    text = path.read_text()
+    return (path, None), text, targets.scope_node(ast.parse(text), scope), targets.find(text, scope, row.pattern)
+
+
+def _write(where, text):
+    path, cell = where
+    if cell is None:
+        path.write_text(text)
+    else:
+        nb = json.loads(path.read_text())
+        nb["cells"][cell]["source"] = text
+        path.write_text(json.dumps(nb))
+
+
+def _read(where):
+    path, cell = where
+    return path.read_text() if cell is None else "".join(json.loads(path.read_text())["cells"][cell]["source"])
+
+
+def test_every_target_survives_a_reformat_and_renamed_local_variables(tmp_path):
+    """The issue's case: ddmr (and the notebooks) reformatted by ruff at another line length,
+    a local variable renamed in every target's function (or cell) that binds one; every row is
+    still found once, and its mutation lands on the same node, the same way."""
+    copy = _copy_of_the_tree(tmp_path)
+    before = {row: _target_source(ROOT, row) for row in ROWS}
+    ruff = pathlib.Path(sys.executable).with_name("ruff")
+    subprocess.run([str(ruff), "format", "--isolated", "--line-length", "60", "--quiet",
+                    str(copy / "ddmr"), *(str(copy / rel) for rel in mutate.NB.values())], check=True)
+    moved = [row.name for row in ROWS
+             if ast.get_source_segment(before[row][1], before[row][3].node)
+             != ast.get_source_segment(_read(_target_source(copy, row)[0]),
+                                       _target_source(copy, row)[3].node)]
+    assert len(moved) >= 20, moved    # the reformat changed the text of most targets
+    # rename one local of each target (its first bound local that is not an argument)
+    renames = {}   # (path, cell) -> {old: new}
+    for row in ROWS:
+        where, text, scope, match = _target_source(copy, row)
+        arguments = {a.arg for n in ast.walk(scope) if isinstance(n, ast.arguments)
+                     for a in n.posonlyargs + n.args + n.kwonlyargs}
+        local = sorted(set(match.names.values()) & targets.local_names(scope) - arguments
+                       - set(renames.get(where, {}).values()))
+        if local and local[0] not in renames.get(where, {}):
+            renames.setdefault(where, {})[local[0]] = f"renamed_{local[0]}"
+            _write(where, _renamed(text, scope, local[0], f"renamed_{local[0]}"))
+    renamed_in = {(path.name, old) for (path, _), names in renames.items() for old in names}
+    assert ("dynamics.py", "phid") in renamed_in and ("kinematics.py", "C") in renamed_in
+    assert len(renamed_in) >= 25, renamed_in
+    assert mutate.check_targets(copy, ROWS) == []
+    for row in ROWS:
+        (original,) = mutate.mutated_files(ROOT, row).items()
+        (changed,) = mutate.mutated_files(copy, row).items()
+        where = _target_source(ROOT, row)[0]
+        back = {new: old for old, new in renames.get((copy / where[0].relative_to(ROOT), where[1]),
+                                                     {}).items()}
+        if where[1] is None:
+            texts = original[1], changed[1]
+        else:
+            texts = ("".join(json.loads(t)["cells"][where[1]]["source"]) for t in (original[1], changed[1]))
+        texts = list(texts)
+        assert _normal(texts[0]) == _normal(texts[1], back.items()), row.name
+        assert _normal(texts[0]) != _normal(_read(where)), row.name   # and it did mutate

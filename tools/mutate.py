@@ -2,8 +2,8 @@
 
 Usage: python tools/mutate.py [--jobs N] [--only NAME ...] [--list]
 
-Each mutation changes one thing, in a temporary copy: a line of `ddmr` (a sign, a factor, the
-geometry about A or C, the law, the error model) or a printed equation typed in a derivation
+Each mutation changes one thing, in a temporary copy: a node of `ddmr` (a sign, a factor, the
+geometry about A or C, the law, the error model) or of a printed equation typed in a derivation
 notebook.  The notebook of that section (a few mutations name two) is then executed top to
 bottom, the way a student runs it, against the mutated copy (PYTHONPATH points at it; the run
 happens in the temporary folder, so figures land there), and the mutation counts as caught only
@@ -11,7 +11,12 @@ if the first cell that fails, fails on an `assert`.  A notebook that runs green,
 another exception, is reported as not caught; nbval's comparison of outputs plays no part.
 
 Then each `# erratum En` cell is audited on its own (ERRATUM_CELLS): a mutation makes the
-entry false, and the marked step, run with only the steps it names, must fail on an assert.
+entry false, and the marked step, run with only the steps it names (tools/cells.py), must fail
+on an assert.
+
+Each target is found by where it lives and by its structure, never by its text
+(tools/targets.py): a reformat, or a renamed local variable, moves nothing.  A row whose target
+is gone, or found twice, stops the run before anything runs, naming the row.
 
 First the unmutated notebooks run the same way, and must pass.  The tracked files are never
 written; the temporary folder is removed on exit, Ctrl-C included.  Exit status 1 when a
@@ -31,6 +36,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import targets  # noqa: E402 - tools/ is not a package
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 DERIVATIONS = "derivations"
 NB = {n: f"{DERIVATIONS}/{n}.ipynb" for n in (
@@ -40,228 +48,353 @@ NB = {n: f"{DERIVATIONS}/{n}.ipynb" for n in (
 
 @dataclasses.dataclass(frozen=True)
 class Mutation:
+    """One row of the tables below.
+
+    where:        "ddmr.MODULE:QUALNAME": a function, method ("Class.method") or module-level
+                  assignment ("NAME") of a module of ddmr; or "NOTEBOOK:STEP": the answer and
+                  checks cells of a step of derivations/NOTEBOOK.ipynb
+    pattern:      code that matches exactly one node there (tools/targets.py: layout and local
+                  names do not matter; `...` matches any expression)
+    replacement:  the code put in its place (its `...` are what the pattern's matched)
+    caught_by:    MUTATIONS: the notebooks (keys of NB) whose run must fail on an assert;
+                  ERRATUM_CELLS: the marked step, run alone, that must fail on an assert
+    """
     name: str
-    target: str      # "ddmr/FILE.py", or "NOTEBOOK_KEY:STEP" for a printed equation in a step (its cells)
-    old: str         # must occur exactly once in the target
-    new: str
-    notebooks: tuple  # keys of NB: the section(s) that must catch it
+    where: str
+    pattern: str
+    replacement: str
+    caught_by: tuple
 
 
-def M(name, target, old, new, *notebooks):
-    return Mutation(name, target, old, new, notebooks)
+def M(name, where, pattern, replacement, *caught_by):
+    return Mutation(name, where, pattern, replacement, caught_by)
 
 
 MUTATIONS = (
     # --- ddmr: geometry, kinematics ------------------------------------------------------------
-    M("A behind C (coordinates of A)", "ddmr/kinematics.py",
+    M("A behind C (coordinates of A)", "ddmr.kinematics:point_positions",
       "C = A - d * heading()", "C = A + d * heading()", "01_kinematics_and_constraints"),
-    M("A behind C (coordinates of C)", "ddmr/kinematics.py",
+    M("A behind C (coordinates of C)", "ddmr.kinematics:point_positions",
       "A = C + d * heading()", "A = C - d * heading()",
       "01_kinematics_and_constraints", "03_dynamics_about_C"),
-    M("wheels swapped", "ddmr/kinematics.py",
-      '"P_R": C - L * lateral(), "P_L": C + L * lateral()',
-      '"P_R": C + L * lateral(), "P_L": C - L * lateral()', "01_kinematics_and_constraints"),
-    M("rolling sign", "ddmr/kinematics.py",
+    M("wheels swapped", "ddmr.kinematics:point_positions",
+      '{"A": A, "C": C, "P_R": C - L * lateral(), "P_L": C + L * lateral()}',
+      '{"A": A, "C": C, "P_R": C + L * lateral(), "P_L": C - L * lateral()}',
+      "01_kinematics_and_constraints"),
+    M("rolling sign", "ddmr.kinematics:constraint_velocities",
       'e.dot(vel["P_R"]) - R * theta_R.diff(t)', 'e.dot(vel["P_R"]) + R * theta_R.diff(t)',
       "01_kinematics_and_constraints"),
-    M("lateral constraint on A, not C", "ddmr/kinematics.py",
-      'rows = [n.dot(vel["C"]),', 'rows = [n.dot(vel["A"]),', "01_kinematics_and_constraints"),
-    M("coordinate change swaps the wheels", "ddmr/kinematics.py",
-      "q_target = sp.ImmutableMatrix([pos[0], pos[1], phi, theta_R, theta_L])",
-      "q_target = sp.ImmutableMatrix([pos[0], pos[1], phi, theta_L, theta_R])",
+    M("lateral constraint on A, not C", "ddmr.kinematics:constraint_velocities",
+      'n.dot(vel["C"])', 'n.dot(vel["A"])', "01_kinematics_and_constraints"),
+    M("coordinate change swaps the wheels", "ddmr.kinematics:coordinate_change",
+      "sp.ImmutableMatrix([pos[0], pos[1], phi, theta_R, theta_L])",
+      "sp.ImmutableMatrix([pos[0], pos[1], phi, theta_L, theta_R])",
       "01_kinematics_and_constraints", "04_A_versus_C_and_crosscheck"),
     # --- ddmr: parameters, dynamics --------------------------------------------------------------
-    M("I: factor 2 on the wheels dropped", "ddmr/parameters.py",
-      "self.I_a + 2 * self.m_w * (self.d**2 + self.L**2)", "self.I_a + self.m_w * (self.d**2 + self.L**2)",
-      "00_parameters"),
-    M("I_C: m_w for m_a", "ddmr/parameters.py",
+    M("I: factor 2 on the wheels dropped", "ddmr.parameters:RobotParameters.I",
+      "self.I_a + 2 * self.m_w * (self.d**2 + self.L**2)",
+      "self.I_a + self.m_w * (self.d**2 + self.L**2)", "00_parameters"),
+    M("I_C: m_w for m_a", "ddmr.parameters:RobotParameters.I_C",
       "self.I_a + self.m_a * self.d**2", "self.I_a + self.m_w * self.d**2", "03_dynamics_about_C"),
-    M("kinetic energy: I_a without 1/2", "ddmr/dynamics.py",
+    M("kinetic energy: I_a without 1/2", "ddmr.dynamics:kinetic_energy",
       "I_a * phid**2 / 2", "I_a * phid**2", "02_dynamics_about_A"),
-    M("kinetic energy: one I_m", "ddmr/dynamics.py",
+    M("kinetic energy: one I_m", "ddmr.dynamics:kinetic_energy",
       "2 * I_m * phid**2 / 2", "I_m * phid**2 / 2", "02_dynamics_about_A"),
-    M("Christoffel sign", "ddmr/dynamics.py",
-      "- M[i, j].diff(q[k])", "+ M[i, j].diff(q[k])", "02_dynamics_about_A"),
-    M("power of the left torque", "ddmr/dynamics.py",
-      "power = tau_R * theta_R.diff(t) + tau_L * theta_L.diff(t)",
-      "power = tau_R * theta_R.diff(t) - tau_L * theta_L.diff(t)", "02_dynamics_about_A"),
-    M("reduced velocity terms", "ddmr/dynamics.py",
-      "(eqs.M * S_dot + eqs.V * S)", "(eqs.M * S_dot - eqs.V * S)",
+    M("Christoffel sign", "ddmr.dynamics:christoffel_matrix",
+      "M[k, j].diff(q[i]) + M[k, i].diff(q[j]) - M[i, j].diff(q[k])",
+      "M[k, j].diff(q[i]) + M[k, i].diff(q[j]) + M[i, j].diff(q[k])", "02_dynamics_about_A"),
+    M("power of the left torque", "ddmr.dynamics:lagrange_equations",
+      "tau_R * theta_R.diff(t) + tau_L * theta_L.diff(t)",
+      "tau_R * theta_R.diff(t) - tau_L * theta_L.diff(t)", "02_dynamics_about_A"),
+    M("reduced velocity terms", "ddmr.dynamics:reduced_model",
+      "eqs.M * S_dot + eqs.V * S", "eqs.M * S_dot - eqs.V * S",
       "02_dynamics_about_A", "03_dynamics_about_C"),
-    M("torque law: sign of V_bar", "ddmr/dynamics.py",
-      "model.M_bar * u + model.V_bar * kin.nu_vector()", "model.M_bar * u - model.V_bar * kin.nu_vector()",
-      "02_dynamics_about_A"),
-    M("multipliers: sign", "ddmr/dynamics.py",
+    M("torque law: sign of V_bar", "ddmr.dynamics:torque_law",
+      "model.M_bar * u + model.V_bar * kin.nu_vector()",
+      "model.M_bar * u - model.V_bar * kin.nu_vector()", "02_dynamics_about_A"),
+    M("multipliers: sign", "ddmr.dynamics:multiplier_map",
       "sp.Matrix.vstack(sp.eye(3), sp.zeros(2, 3))", "sp.Matrix.vstack(-sp.eye(3), sp.zeros(2, 3))",
       "02_dynamics_about_A"),
     # --- ddmr: error model and law -----------------------------------------------------------------
-    M("rotation by -phi", "ddmr/control.py",
+    M("rotation by -phi", "ddmr.control:rotation",
       "[[c, -s, 0], [s, c, 0], [0, 0, 1]]", "[[c, s, 0], [-s, c, 0], [0, 0, 1]]", "05_error_dynamics"),
-    M("kinematics of A: sign of d", "ddmr/control.py",
-      '"A": (v * sp.cos(phi) - d * omega * sp.sin(phi)', '"A": (v * sp.cos(phi) + d * omega * sp.sin(phi)',
+    M("kinematics of A: sign of d", "ddmr.control:KINEMATICS",
+      "v * sp.cos(phi) - d * omega * sp.sin(phi)", "v * sp.cos(phi) + d * omega * sp.sin(phi)",
       "05_error_dynamics"),
     # (A mutation that leaves the absolute pose in q_e', such as y_r' = v_r cos(phi_r), is stopped
     # by ddmr.control's own RuntimeError guard before any notebook runs, so it is not listed.)
-    M("reference: sign of phi_r'", "ddmr/control.py",
-      "phi_r.diff(t): omega_r}", "phi_r.diff(t): -omega_r}", "05_error_dynamics"),
-    M("error model: phi_r = phi - phi_e", "ddmr/control.py",
-      "phi_r: phi + phi_e}", "phi_r: phi - phi_e}", "05_error_dynamics"),
-    M("virtual control: sign of y_e v_r", "ddmr/control.py",
-      "k2 * sp.sin(phi_e) + omega_r + y_e * v_r)", "k2 * sp.sin(phi_e) + omega_r - y_e * v_r)",
+    M("reference: sign of phi_r'", "ddmr.control:error_dynamics",
+      "{x.diff(t): ..., y.diff(t): ..., phi.diff(t): ..., x_r.diff(t): ..., y_r.diff(t): ...,"
+      " phi_r.diff(t): omega_r}",
+      "{x.diff(t): ..., y.diff(t): ..., phi.diff(t): ..., x_r.diff(t): ..., y_r.diff(t): ...,"
+      " phi_r.diff(t): -omega_r}", "05_error_dynamics"),
+    M("error model: phi_r = phi - phi_e", "ddmr.control:error_dynamics",
+      "phi + phi_e", "phi - phi_e", "05_error_dynamics"),
+    M("virtual control: sign of y_e v_r", "ddmr.control:virtual_control",
+      "k2 * sp.sin(phi_e) + omega_r + y_e * v_r", "k2 * sp.sin(phi_e) + omega_r - y_e * v_r",
       "06_backstepping_law"),
-    M("law: sign of k3", "ddmr/control.py",
-      "(u1, x_e + time_derivative(e4_expr) + k3 * e4_expr)",
-      "(u1, x_e + time_derivative(e4_expr) - k3 * e4_expr)",
+    M("law: sign of k3", "ddmr.control:_corrected_law",
+      "x_e + time_derivative(e4_expr) + k3 * e4_expr", "x_e + time_derivative(e4_expr) - k3 * e4_expr",
       "06_backstepping_law", "07_stability_proof"),
-    M("law: factor on sin(phi_e)", "ddmr/control.py",
-      "(u2, sp.sin(phi_e) + time_derivative(e5_expr) + k4 * e5_expr)",
-      "(u2, 2 * sp.sin(phi_e) + time_derivative(e5_expr) + k4 * e5_expr)",
+    M("law: factor on sin(phi_e)", "ddmr.control:_corrected_law",
+      "sp.sin(phi_e) + time_derivative(e5_expr) + k4 * e5_expr",
+      "2 * sp.sin(phi_e) + time_derivative(e5_expr) + k4 * e5_expr",
       "06_backstepping_law", "07_stability_proof"),
-    M("law: u1 and u2 swapped in the chain rule", "ddmr/control.py",
-      "replace.update({v.diff(t): u1, omega.diff(t): u2,", "replace.update({v.diff(t): u2, omega.diff(t): u1,",
+    M("law: u1 and u2 swapped in the chain rule", "ddmr.control:time_derivative",
+      "{v.diff(t): u1, omega.diff(t): u2, v_r.diff(t): v_r_dot, omega_r.diff(t): omega_r_dot}",
+      "{v.diff(t): u2, omega.diff(t): u1, v_r.diff(t): v_r_dot, omega_r.diff(t): omega_r_dot}",
       "06_backstepping_law"),
-    M("V1: half the heading term", "ddmr/control.py",
-      "return x_e**2 / 2 + y_e**2 / 2 + 1 - sp.cos(phi_e)", "return x_e**2 / 2 + y_e**2 / 2 + (1 - sp.cos(phi_e)) / 2",
+    M("V1: half the heading term", "ddmr.control:lyapunov_V1",
+      "x_e**2 / 2 + y_e**2 / 2 + 1 - sp.cos(phi_e)", "x_e**2 / 2 + y_e**2 / 2 + (1 - sp.cos(phi_e)) / 2",
       "06_backstepping_law", "07_stability_proof"),
-    M("V2: e4 without 1/2", "ddmr/control.py",
-      "return lyapunov_V1() + e4**2 / 2 + e5**2 / 2",
-      "return lyapunov_V1() + e4**2 + e5**2 / 2",
+    M("V2: e4 without 1/2", "ddmr.control:lyapunov_V2_errors",
+      "lyapunov_V1() + e4**2 / 2 + e5**2 / 2", "lyapunov_V1() + e4**2 + e5**2 / 2",
       "06_backstepping_law", "07_stability_proof"),
-    M("printed (27) made the corrected one", "ddmr/control.py",
+    M("printed (27) made the corrected one", "ddmr.control:acceleration_law",
       "law1 = sp.expand(law1.subs(v_r_dot, v_r))", "law1 = sp.expand(law1)", "06_backstepping_law"),
     # --- printed equations typed in the notebooks -----------------------------------------------
-    M("Table I's I", "00_parameters:printed_m_and_I", "0.4136", "0.4135", "00_parameters"),
+    M("Table I's I", "00_parameters:printed_m_and_I",
+      "printed_m, printed_I = 11, 0.4136", "printed_m, printed_I = 11, 0.4135", "00_parameters"),
     M("(1) printed as corrected (E4 wrong)", "01_kinematics_and_constraints:printed_1",
-      "xd - d * phid * sp.sin(phi) + L", "xd + d * phid * sp.sin(phi) + L", "01_kinematics_and_constraints"),
+      "xd - d * phid * sp.sin(phi) + L * phid * sp.cos(phi)",
+      "xd + d * phid * sp.sin(phi) + L * phid * sp.cos(phi)", "01_kinematics_and_constraints"),
     M("(2): sign of L", "01_kinematics_and_constraints:printed_2",
-      "xd + d * phid * sp.sin(phi) - L", "xd + d * phid * sp.sin(phi) + L", "01_kinematics_and_constraints"),
+      "xd + d * phid * sp.sin(phi) - L * phid * sp.cos(phi)",
+      "xd + d * phid * sp.sin(phi) + L * phid * sp.cos(phi)", "01_kinematics_and_constraints"),
     M("(4) with +d (A behind, E46)", "01_kinematics_and_constraints:printed_4",
       "[-sp.sin(phi), sp.cos(phi), -d, 0, 0]", "[-sp.sin(phi), sp.cos(phi), d, 0, 0]",
       "01_kinematics_and_constraints"),
     M("(6) with +d (A behind, E46)", "01_kinematics_and_constraints:printed_6",
-      "[[sp.cos(phi), -d * sp.sin(phi)],", "[[sp.cos(phi), d * sp.sin(phi)],", "01_kinematics_and_constraints"),
+      "[sp.cos(phi), -d * sp.sin(phi)]", "[sp.cos(phi), d * sp.sin(phi)]",
+      "01_kinematics_and_constraints"),
     M("wheel rows of S swapped (E7)", "01_kinematics_and_constraints:wheel_rows",
       "corrected_wheel_rows = sp.Matrix([[1 / R, L / R], [1 / R, -L / R]])",
-      "corrected_wheel_rows = sp.Matrix([[1 / R, -L / R], [1 / R, L / R]])", "01_kinematics_and_constraints"),
+      "corrected_wheel_rows = sp.Matrix([[1 / R, -L / R], [1 / R, L / R]])",
+      "01_kinematics_and_constraints"),
     M("(9) row 3: coupling 2 m_w d halved", "02_dynamics_about_A:printed_9_rows_1_3",
-      "I * phidd + 2 * m_w * d * xdd", "I * phidd + m_w * d * xdd", "02_dynamics_about_A"),
+      "I * phidd + 2 * m_w * d * xdd * sp.sin(phi)", "I * phidd + m_w * d * xdd * sp.sin(phi)",
+      "02_dynamics_about_A"),
     M("(9) rows 4-5 without the square (E13 wrong)", "02_dynamics_about_A:printed_9_rows_4_5",
-      "I_w * theta_R.diff(t, 2) ** 2 - tau_R,\n    I_w * theta_L.diff(t, 2) ** 2 - tau_L,",
-      "I_w * theta_R.diff(t, 2) - tau_R,\n    I_w * theta_L.diff(t, 2) - tau_L,", "02_dynamics_about_A"),
+      "printed_9_rows_4_5 = [I_w * theta_R.diff(t, 2) ** 2 - tau_R, I_w * theta_L.diff(t, 2) ** 2 - tau_L]",
+      "printed_9_rows_4_5 = [I_w * theta_R.diff(t, 2) - tau_R, I_w * theta_L.diff(t, 2) - tau_L]",
+      "02_dynamics_about_A"),
     M("V_hat: m_w term doubled", "02_dynamics_about_A:printed_hat",
-      "[0, m * d * R**2 * phid / (2 * L) - m_w * d * R**2 * phid / L],",
-      "[0, m * d * R**2 * phid / (2 * L) - 2 * m_w * d * R**2 * phid / L],", "02_dynamics_about_A"),
+      "[0, m * d * R**2 * phid / (2 * L) - m_w * d * R**2 * phid / L]",
+      "[0, m * d * R**2 * phid / (2 * L) - 2 * m_w * d * R**2 * phid / L]", "02_dynamics_about_A"),
     M("Delta: sign of the m_w term", "02_dynamics_about_A:printed_hat",
-      "- m_w * d**2 / L**2", "+ m_w * d**2 / L**2", "02_dynamics_about_A"),
+      "I / (4 * L**2) + m * d**2 / (4 * L**2) - m_w * d**2 / L**2",
+      "I / (4 * L**2) + m * d**2 / (4 * L**2) + m_w * d**2 / L**2", "02_dynamics_about_A"),
     M("Kane: C ahead of A", "04_A_versus_C_and_crosscheck:kane_setup",
       'C_pt = A_pt.locatenew("C", -d * Bf.x)', 'C_pt = A_pt.locatenew("C", d * Bf.x)',
       "04_A_versus_C_and_crosscheck"),
     M("(14) printed as a rotation (E22 wrong)", "05_error_dynamics:printed_14",
-      "[sp.sin(phi), sp.cos(phi), 0],\n", "[-sp.sin(phi), sp.cos(phi), 0],\n", "05_error_dynamics"),
+      "[sp.sin(phi), sp.cos(phi), 0]", "[-sp.sin(phi), sp.cos(phi), 0]", "05_error_dynamics"),
     M("(15) printed with -d omega (E24 wrong)", "05_error_dynamics:printed_15",
-      "-x_e * omega + v_r * sp.sin(phi_e),", "-x_e * omega - d * omega + v_r * sp.sin(phi_e),",
+      "-x_e * omega + v_r * sp.sin(phi_e)", "-x_e * omega - d * omega + v_r * sp.sin(phi_e)",
       "05_error_dynamics"),
     M("(17) printed with phi_e' (E25 wrong)", "06_backstepping_law:printed_17_first",
-      "+ ye * ye.diff(t) + phie * sp.sin(phie)", "+ ye * ye.diff(t) + phie.diff(t) * sp.sin(phie)",
-      "06_backstepping_law"),
+      "xe * xe.diff(t) + ye * ye.diff(t) + phie * sp.sin(phie)",
+      "xe * xe.diff(t) + ye * ye.diff(t) + phie.diff(t) * sp.sin(phie)", "06_backstepping_law"),
     M("(21) printed with v_r' (E29 wrong)", "06_backstepping_law:printed_21",
       "k1 * xe.diff(t) + v_r * sp.cos(phie)", "k1 * xe.diff(t) + v_r.diff(t) * sp.cos(phie)",
       "06_backstepping_law"),
     M("(27) printed with v_r' (E33 wrong)", "06_backstepping_law:printed_27_typed",
-      "    + v_r * sp.cos(phi_e)\n    - v_r * (omega_r - omega)",
-      "    + v_r_dot * sp.cos(phi_e)\n    - v_r * (omega_r - omega)", "06_backstepping_law"),
+      "... + v_r * sp.cos(phi_e) - v_r * (omega_r - omega) * sp.sin(phi_e)",
+      "... + v_r_dot * sp.cos(phi_e) - v_r * (omega_r - omega) * sp.sin(phi_e)",
+      "06_backstepping_law"),
     M("(28): k3 term halved", "06_backstepping_law:printed_28",
-      "- k3 * e4_expr**2 - k4 * e5_expr**2", "- k3 * e4_expr**2 / 2 - k4 * e5_expr**2",
+      "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - k3 * e4_expr**2 - k4 * e5_expr**2",
+      "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - k3 * e4_expr**2 / 2 - k4 * e5_expr**2",
       "06_backstepping_law"),
     M("(28) in 07: k3 doubled", "07_stability_proof:lyapunov",
-      "- k3 * e4**2 - k4 * e5**2", "- 2 * k3 * e4**2 - k4 * e5**2", "07_stability_proof"),
+      "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - k3 * e4**2 - k4 * e5**2",
+      "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - 2 * k3 * e4**2 - k4 * e5**2", "07_stability_proof"),
     M("uniform stability: a constant too large", "07_stability_proof:uniform_stability",
       "c_low = 2 / math.pi**2", "c_low = 2.2 / math.pi**2", "07_stability_proof"),
 )
 
+
+def E(entry, where, pattern, replacement, marked):
+    return Mutation(entry, where, pattern, replacement, (marked,))
+
+
 #: Each erratum cell of derivations/, audited on its own: the mutation makes the entry false (the
 #: printed form the corrected one, or the claimed difference absent), and the marked step, run
 #: with only the steps it names (tools/cells.py), must then fail on an assert.
-#: (entry, notebook, step to mutate, old, new, marked step that must catch it)
 ERRATUM_CELLS = (
-    ("E4", "01_kinematics_and_constraints", "printed_1", "xd - d * phid * sp.sin(phi) + L",
-     "xd + d * phid * sp.sin(phi) + L", "printed_1"),
-    ("E5", "01_kinematics_and_constraints", "wheel_points", "assert not is_zero((printed_1 + printed_2) / 2",
-     "assert not is_zero((corrected_1 + printed_2) / 2", "wheel_points"),
-    ("E5", "01_kinematics_and_constraints", "contact_points", "phi.diff(t) * z + theta.diff(t) * n3",
-     "theta.diff(t) * n3", "contact_points"),
-    ("E7", "01_kinematics_and_constraints", "wheel_rows", "base_only = printed_4[:, :3] * printed_6",
-     "base_only = printed_4 * S_A", "wheel_rows"),
-    ("E46", "01_kinematics_and_constraints", "side_of_A", "C_behind = A + d * e", "C_behind = A - d * e",
-     "side_of_A"),
-    ("E11", "02_dynamics_about_A", "printed_I", "printed_I = 0.4136", "printed_I = 0.4", "printed_I"),
-    ("E13", "02_dynamics_about_A", "printed_9_rows_4_5", "theta_R.diff(t, 2) ** 2 - tau_R",
-     "theta_R.diff(t, 2) - tau_R", "printed_9_rows_4_5"),
-    ("E9", "02_dynamics_about_A", "no_friction_no_gravity",
-     "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3])",
-     "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3]) + G_tilted[:3, :]",
-     "no_friction_no_gravity"),
-    ("E14", "02_dynamics_about_A", "beta_and_J", '(("beta = J nu", J), ("beta = J^-1 nu", J_inv))',
-     '(("beta = J nu", J_inv), ("beta = J^-1 nu", J))', "beta_and_J"),
-    ("E15", "02_dynamics_about_A", "M_bar_not_symmetric", "printed_M_bar = as_derived(printed_M_hat) * J",
-     "printed_M_bar = J.T * as_derived(printed_M_hat) * J", "M_bar_not_symmetric"),
-    ("E17", "02_dynamics_about_A", "printed_11", "as_derived(printed_M_hat) * J * u",
-     "as_derived(printed_M_hat) * u", "printed_11"),
-    ("E17", "02_dynamics_about_A", "computed_torque", "return B_c.inv() * (M_c * u + V_c * nu)",
-     "return B_c.inv() * (M_c * u)", "computed_torque"),
-    ("E45", "02_dynamics_about_A", "centre_of_mass",
-     "G = moment / m_from_energy",
-     'G = positions["A"]', "centre_of_mass"),
-    ("E1", "04_A_versus_C_and_crosscheck", "definitely_different",
-     'not is_zero(eqs["A"].M - eqs["C"].M),',
-     'not is_zero(eqs["A"].M - eqs["A"].M),', "definitely_different"),
-    ("E22", "05_error_dynamics", "printed_14", "[sp.sin(phi), sp.cos(phi), 0],\n",
-     "[-sp.sin(phi), sp.cos(phi), 0],\n", "printed_14"),
-    ("E24", "05_error_dynamics", "point_A_gap", "gap = (q_e_dot_A - printed_15).expand()",
-     "gap = (q_e_dot_C - printed_15).expand()", "point_A_gap"),
-    ("E34", "06_backstepping_law", "V1", "assert V1.subs({x_e: 0, y_e: 0, phi_e: 2 * sp.pi}) == 0",
-     "assert (x_e**2 / 2 + y_e**2 / 2 + phi_e**2 / 2).subs({x_e: 0, y_e: 0, phi_e: 2 * sp.pi}) == 0", "V1"),
-    ("E25", "06_backstepping_law", "printed_17_first", "+ ye * ye.diff(t) + phie * sp.sin(phie)",
-     "+ ye * ye.diff(t) + phie.diff(t) * sp.sin(phie)", "printed_17_first"),
-    ("E27", "06_backstepping_law", "semi_definite", "on_the_line = {x_e: 0, phi_e: 0}",
-     "on_the_line = {x_e: 0, phi_e: 0}\nV1_dot_under_vd = V1_dot_under_vd - y_e**2", "semi_definite"),
-    ("E29", "06_backstepping_law", "printed_21", "k1 * xe.diff(t) + v_r * sp.cos(phie)",
-     "k1 * xe.diff(t) + v_r.diff(t) * sp.cos(phie)", "slip_v_r"),
-    ("E30", "06_backstepping_law", "printed_21", "k2 * phie * sp.cos(phie)\n    + omega_r.diff(t)",
-     "k2 * phie.diff(t) * sp.cos(phie)\n    + omega_r.diff(t)", "slip_phi_e"),
-    ("E32", "06_backstepping_law", "printed_25_first",
-     "printed_25_first = V1.xreplace(TO_T) + e4_t * e4_t.diff(t) + e5_t * e5_t.diff(t)",
-     "printed_25_first = V1.xreplace(TO_T) + e4_t**2 / 2 + e5_t**2 / 2", "printed_25_first"),
-    ("E33", "06_backstepping_law", "printed_27_typed", "    + v_r * sp.cos(phi_e)\n    - v_r * (omega_r - omega)",
-     "    + v_r_dot * sp.cos(phi_e)\n    - v_r * (omega_r - omega)", "printed_27"),
-    ("E33", "06_backstepping_law", "printed_u1_consequences", "V2_dot.xreplace({u1: printed_law[0]",
-     "V2_dot.xreplace({u1: law_27[0]", "printed_u1_consequences"),
-    ("E38", "06_backstepping_law", "no_finite_difference", "for u in control.acceleration_law():",
-     "for u in [a + v.diff(t) for a in control.acceleration_law()]:", "no_finite_difference"),
-    ("E28", "06_backstepping_law", "hidden_weights", "assert term_units(V1) ==",
-     "assert term_units(x_e**2 / 2 + y_e**2 / 2) ==", "hidden_weights"),
-    ("E28", "06_backstepping_law", "weighted_law", "unit_weights = {c_y: 1, w_4: 1, w_5: 1}",
-     "unit_weights = {c_y: 2, w_4: 1, w_5: 1}", "weighted_law"),
-    ("E37", "06_backstepping_law", "gain_units", "k3: UNIT[u1] / unit_of(e4_expr),",
-     "k3: UNIT[u1] / unit_of(x_e),", "gain_units"),
-    ("E34", "07_stability_proof", "semi_definite", "assert not V2_dot.has(y_e)",
-     "V2_dot = V2_dot - y_e**2\nassert not V2_dot.has(y_e)", "semi_definite"),
-    ("E34", "07_stability_proof", "equilibria_pi", "for angle in (sp.pi, -sp.pi):",
-     "for angle in (sp.pi / 2,):", "equilibria_pi"),
-    ("E34", "07_stability_proof", "local_exponential_stability",
-     "W = quadratic + mu * v_r * y_e * phi_e", "W = quadratic + 0 * mu * v_r * y_e * phi_e",
-     "local_exponential_stability"),
+    E("E4", "01_kinematics_and_constraints:printed_1",
+      "xd - d * phid * sp.sin(phi) + L * phid * sp.cos(phi)",
+      "xd + d * phid * sp.sin(phi) + L * phid * sp.cos(phi)", "printed_1"),
+    E("E5", "01_kinematics_and_constraints:wheel_points",
+      'not is_zero((printed_1 + printed_2) / 2 - vel["C"])',
+      'not is_zero((corrected_1 + printed_2) / 2 - vel["C"])', "wheel_points"),
+    E("E5", "01_kinematics_and_constraints:contact_points",
+      "phi.diff(t) * z + theta.diff(t) * n3", "theta.diff(t) * n3", "contact_points"),
+    E("E7", "01_kinematics_and_constraints:wheel_rows",
+      "base_only = printed_4[:, :3] * printed_6", "base_only = printed_4 * S_A", "wheel_rows"),
+    E("E46", "01_kinematics_and_constraints:side_of_A",
+      "C_behind = A + d * e", "C_behind = A - d * e", "side_of_A"),
+    E("E11", "02_dynamics_about_A:printed_I",
+      "printed_I = 0.4136", "printed_I = 0.4", "printed_I"),
+    E("E13", "02_dynamics_about_A:printed_9_rows_4_5",
+      "I_w * theta_R.diff(t, 2) ** 2 - tau_R", "I_w * theta_R.diff(t, 2) - tau_R",
+      "printed_9_rows_4_5"),
+    E("E9", "02_dynamics_about_A:no_friction_no_gravity",
+      "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3])",
+      "printed = sp.Matrix([p.xreplace(paper_symbols) for p in printed_9_rows_1_3]) + G_tilted[:3, :]",
+      "no_friction_no_gravity"),
+    E("E14", "02_dynamics_about_A:beta_and_J",
+      '(("beta = J nu", J), ("beta = J^-1 nu", J_inv))',
+      '(("beta = J nu", J_inv), ("beta = J^-1 nu", J))', "beta_and_J"),
+    E("E15", "02_dynamics_about_A:M_bar_not_symmetric",
+      "printed_M_bar = as_derived(printed_M_hat) * J",
+      "printed_M_bar = J.T * as_derived(printed_M_hat) * J", "M_bar_not_symmetric"),
+    E("E17", "02_dynamics_about_A:printed_11",
+      "as_derived(printed_M_hat) * J * u", "as_derived(printed_M_hat) * u", "printed_11"),
+    E("E17", "02_dynamics_about_A:computed_torque",
+      "return B_c.inv() * (M_c * u + V_c * nu)", "return B_c.inv() * (M_c * u)", "computed_torque"),
+    E("E45", "02_dynamics_about_A:centre_of_mass",
+      "G = moment / m_from_energy", 'G = positions["A"]', "centre_of_mass"),
+    E("E1", "04_A_versus_C_and_crosscheck:definitely_different",
+      'not is_zero(eqs["A"].M - eqs["C"].M)', 'not is_zero(eqs["A"].M - eqs["A"].M)',
+      "definitely_different"),
+    E("E22", "05_error_dynamics:printed_14",
+      "[sp.sin(phi), sp.cos(phi), 0]", "[-sp.sin(phi), sp.cos(phi), 0]", "printed_14"),
+    E("E24", "05_error_dynamics:point_A_gap",
+      "gap = (q_e_dot_A - printed_15).expand()", "gap = (q_e_dot_C - printed_15).expand()",
+      "point_A_gap"),
+    E("E34", "06_backstepping_law:V1",
+      "V1.subs(...) == 0", "(x_e**2 / 2 + y_e**2 / 2 + phi_e**2 / 2).subs(...) == 0", "V1"),
+    E("E25", "06_backstepping_law:printed_17_first",
+      "xe * xe.diff(t) + ye * ye.diff(t) + phie * sp.sin(phie)",
+      "xe * xe.diff(t) + ye * ye.diff(t) + phie.diff(t) * sp.sin(phie)", "printed_17_first"),
+    E("E27", "06_backstepping_law:semi_definite",
+      "on_the_line = {x_e: 0, phi_e: 0}",
+      "on_the_line = {x_e: 0, phi_e: 0}\nV1_dot_under_vd = V1_dot_under_vd - y_e**2", "semi_definite"),
+    E("E29", "06_backstepping_law:printed_21",
+      "k1 * xe.diff(t) + v_r * sp.cos(phie)", "k1 * xe.diff(t) + v_r.diff(t) * sp.cos(phie)",
+      "slip_v_r"),
+    E("E30", "06_backstepping_law:printed_21",
+      "k2 * phie * sp.cos(phie) + omega_r.diff(t)",
+      "k2 * phie.diff(t) * sp.cos(phie) + omega_r.diff(t)", "slip_phi_e"),
+    E("E32", "06_backstepping_law:printed_25_first",
+      "printed_25_first = V1.xreplace(TO_T) + e4_t * e4_t.diff(t) + e5_t * e5_t.diff(t)",
+      "printed_25_first = V1.xreplace(TO_T) + e4_t**2 / 2 + e5_t**2 / 2", "printed_25_first"),
+    E("E33", "06_backstepping_law:printed_27_typed",
+      "... + v_r * sp.cos(phi_e) - v_r * (omega_r - omega) * sp.sin(phi_e)",
+      "... + v_r_dot * sp.cos(phi_e) - v_r * (omega_r - omega) * sp.sin(phi_e)", "printed_27"),
+    E("E33", "06_backstepping_law:printed_u1_consequences",
+      "V2_dot.xreplace({u1: printed_law[0], u2: printed_law[1]})",
+      "V2_dot.xreplace({u1: law_27[0], u2: printed_law[1]})", "printed_u1_consequences"),
+    E("E38", "06_backstepping_law:no_finite_difference",
+      "control.acceleration_law()", "[a + v.diff(t) for a in control.acceleration_law()]",
+      "no_finite_difference"),
+    E("E28", "06_backstepping_law:hidden_weights",
+      "term_units(V1) == ...", "term_units(x_e**2 / 2 + y_e**2 / 2) == ...", "hidden_weights"),
+    E("E28", "06_backstepping_law:weighted_law",
+      "unit_weights = {c_y: 1, w_4: 1, w_5: 1}", "unit_weights = {c_y: 2, w_4: 1, w_5: 1}",
+      "weighted_law"),
+    E("E37", "06_backstepping_law:gain_units",
+      "UNIT[u1] / unit_of(e4_expr)", "UNIT[u1] / unit_of(x_e)", "gain_units"),
+    E("E34", "07_stability_proof:semi_definite",
+      "assert not V2_dot.has(y_e), ...", "V2_dot = V2_dot - y_e**2\nassert not V2_dot.has(y_e), ...",
+      "semi_definite"),
+    E("E34", "07_stability_proof:equilibria_pi",
+      "(sp.pi, -sp.pi)", "(sp.pi / 2,)", "equilibria_pi"),
+    E("E34", "07_stability_proof:local_exponential_stability",
+      "W = quadratic + mu * v_r * y_e * phi_e", "W = quadratic + 0 * mu * v_r * y_e * phi_e",
+      "local_exponential_stability"),
     # two periods of 2 + sin t: a true period, but not the one whose multipliers are published
-    ("E34", "07_stability_proof", "floquet", "variational = stability.monodromy()",
-     "variational = stability.monodromy()\nvariational = stability.monodromy(period=4 * math.pi)",
-     "floquet"),
-    ("E24", "07_stability_proof", "point_A_V1", "control.error_dynamics(p)", 'control.error_dynamics("C")',
-     "point_A_V1"),
-    ("E24", "07_stability_proof", "point_A_exact", 'velocity_A = sp.Matrix(control.KINEMATICS["A"][:2])',
-     'velocity_A = sp.Matrix(control.KINEMATICS["C"][:2])', "point_A_exact"),
-    ("E24", "07_stability_proof", "point_A_error_shift", "q_e_A = q_e_C.xreplace(", "q_e_A = q_e_C or q_e_C.xreplace(",
-     "point_A_error_shift"),
+    E("E34", "07_stability_proof:floquet",
+      "variational = stability.monodromy()",
+      "variational = stability.monodromy()\nvariational = stability.monodromy(period=4 * math.pi)",
+      "floquet"),
+    E("E24", "07_stability_proof:point_A_V1",
+      "control.error_dynamics(p)", 'control.error_dynamics("C")', "point_A_V1"),
+    E("E24", "07_stability_proof:point_A_exact",
+      'velocity_A = sp.Matrix(control.KINEMATICS["A"][:2])',
+      'velocity_A = sp.Matrix(control.KINEMATICS["C"][:2])', "point_A_exact"),
+    E("E24", "07_stability_proof:point_A_error_shift",
+      "q_e_A = q_e_C.xreplace(...)", "q_e_A = q_e_C or q_e_C.xreplace(...)", "point_A_error_shift"),
 )
+
+
+# --- locating and applying a row --------------------------------------------------------------
+
+def _row(mutation: Mutation) -> str:
+    return f"mutation {mutation.name!r} ({mutation.where}, pattern `{mutation.pattern}`)"
+
+
+def module_path(root: pathlib.Path, module: str) -> pathlib.Path:
+    """The source file of a dotted module name under root (a module or a package)."""
+    base = root.joinpath(*module.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    raise targets.TargetError(f"no module {module} (looked for {base.relative_to(root)}.py)")
+
+
+def _step_cells(root: pathlib.Path, key: str, step_name: str) -> tuple[dict, list[int]]:
+    """The notebook (its JSON) and the indices of a step's answer and checks cells."""
+    import cells  # tools/cells.py: the layout of the derivation notebooks
+    path = root / NB[key]
+    try:
+        notebook = cells.parse(path)
+        step = notebook.step(step_name)
+    except (cells.StructureError, KeyError) as error:
+        raise targets.TargetError(str(error).strip('"')) from None
+    return json.loads(path.read_text()), [i for i in (step.index, step.checks_index) if i is not None]
+
+
+def mutated_files(root: pathlib.Path, mutation: Mutation) -> dict:
+    """{path under root: its mutated text}, or TargetError naming the row and what was looked for."""
+    place, _, scope = mutation.where.partition(":")
+    try:
+        if place in NB:
+            nb, indices = _step_cells(root, place, scope)
+            sources = {i: "".join(nb["cells"][i]["source"]) for i in indices}
+            found = {i: targets.matches(s, None, mutation.pattern) for i, s in sources.items()}
+            holding = [i for i in indices if found[i]]
+            every = [m for i in indices for m in found[i]]
+            if len(every) != 1:
+                raise targets.TargetError(targets.not_one(every, mutation.pattern, f"step {scope}'s cells"))
+            (index,) = holding
+            nb["cells"][index]["source"] = targets.replace(sources[index], None, mutation.pattern,
+                                                           mutation.replacement)
+            return {root / NB[place]: json.dumps(nb)}
+        if not place.startswith("ddmr") or not scope:
+            raise targets.TargetError("`where` must be 'ddmr.MODULE:QUALNAME' or 'NOTEBOOK:STEP' "
+                                      f"(NOTEBOOK one of {', '.join(NB)})")
+        path = module_path(root, place)
+        return {path: targets.replace(path.read_text(), scope, mutation.pattern, mutation.replacement)}
+    except targets.TargetError as error:
+        raise targets.TargetError(f"{_row(mutation)}: {error}") from None
+
+
+def check_targets(root: pathlib.Path, rows) -> list[str]:
+    """One line per row whose target is not found exactly once (or cannot be replaced)."""
+    problems = []
+    for row in rows:
+        try:
+            mutated_files(root, row)
+        except targets.TargetError as error:
+            problems.append(str(error))
+    return problems
+
+
+def _prepare(folder: pathlib.Path, mutation: Mutation | None):
+    """A copy of ddmr and of the notebooks in `folder`, with the mutation applied."""
+    shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+    # a checkout's marks, so that the notebooks' figures land in the copy (ddmr.plotting.figures_dir)
+    (folder / "figures").mkdir()
+    shutil.copy(ROOT / "paper_errata.md", folder)
+    (folder / DERIVATIONS).mkdir()
+    for rel in NB.values():
+        shutil.copy(ROOT / rel, folder / rel)
+    if mutation is not None:
+        for path, text in mutated_files(folder, mutation).items():
+            path.write_text(text)
+
 
 # --- running one notebook (in a subprocess, against a copy) -----------------------------------
 
@@ -313,49 +446,6 @@ if outcome.error is not None and outcome.error.__traceback__ is not None:
 print(json.dumps({"status": "passed" if outcome.ok else "failed", "error": type(outcome.error).__name__,
                   "cell": sys.argv[2], "step": sys.argv[2], "line": line}))
 '''
-
-
-def _apply(text, old, new, where):
-    count = text.count(old)
-    if count != 1:
-        raise SystemExit(f"mutation target {where}: {old!r} occurs {count} times (must be once)")
-    return text.replace(old, new)
-
-
-def _mutated_notebook(key, step, old, new):
-    """The notebook with `old` replaced by `new` in the step's cells (its answer or checks cell)."""
-    nb = json.loads((ROOT / NB[key]).read_text())
-    headers = (f"# step: {step}", f"# checks: {step}")
-    cells = [c for c in nb["cells"] if c["cell_type"] == "code"
-             and "".join(c["source"]).splitlines()[:1] != []
-             and "".join(c["source"]).splitlines()[0].split("|")[0].strip() in headers]
-    if not cells:
-        raise SystemExit(f"mutation target {key}:{step}: no such step")
-    holding = [c for c in cells if old in "".join(c["source"])]
-    if len(holding) != 1:
-        raise SystemExit(f"mutation target {key}:{step}: {old!r} is in {len(holding)} of its cells (must be one)")
-    holding[0]["source"] = _apply("".join(holding[0]["source"]), old, new, f"{key}:{step}")
-    return nb
-
-
-def _prepare(folder: pathlib.Path, mutation: Mutation | None):
-    """A copy of ddmr and of the notebooks in `folder`, with the mutation applied."""
-    shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
-    # a checkout's marks, so that the notebooks' figures land in the copy (ddmr.plotting.figures_dir)
-    (folder / "figures").mkdir()
-    shutil.copy(ROOT / "paper_errata.md", folder)
-    (folder / DERIVATIONS).mkdir()
-    for key, rel in NB.items():
-        shutil.copy(ROOT / rel, folder / rel)
-    if mutation is None:
-        return
-    if mutation.target.startswith("ddmr/"):
-        path = folder / mutation.target
-        path.write_text(_apply(path.read_text(), mutation.old, mutation.new, mutation.target))
-    else:
-        key, step = mutation.target.split(":")
-        nb = _mutated_notebook(key, step, mutation.old, mutation.new)
-        (folder / NB[key]).write_text(json.dumps(nb))
 
 
 _RUNNING = set()   # the notebook runs under way, ended on Ctrl-C
@@ -416,19 +506,17 @@ def main(argv):
     mutations = [m for m in MUTATIONS if not args.only or any(o in m.name for o in args.only)]
     if args.list:
         for m in mutations:
-            print(f"{m.name}: {m.target}: {m.old!r} -> {m.new!r}  [{', '.join(m.notebooks)}]")
+            print(f"{m.name}: {m.where}: `{m.pattern}` -> `{m.replacement}`  [{', '.join(m.caught_by)}]")
         return 0
+    problems = check_targets(ROOT, mutations + ([] if args.only else list(ERRATUM_CELLS)))
+    if problems:   # before anything runs
+        sys.exit("\n".join(f"mutate: {p}" for p in problems))
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="ddmr-mutate-") as tmp:
         base = pathlib.Path(tmp)
-        audits = [] if args.only else [
-            (Mutation(entry, f"{key}:{step}", old, new, (key,)), key, catch)
-            for entry, key, step, old, new, catch in ERRATUM_CELLS]
-        for m in mutations + [a[0] for a in audits]:  # fail fast on a target that no longer exists
-            _prepare(base / "check", m)
-            shutil.rmtree(base / "check")
-        keys = sorted({k for m in mutations for k in m.notebooks})
-        jobs = [(None, k) for k in keys] + [(m, k) for m in mutations for k in m.notebooks]
+        audits = [] if args.only else [(m, m.where.split(":")[0], m.caught_by[0]) for m in ERRATUM_CELLS]
+        keys = sorted({k for m in mutations for k in m.caught_by})
+        jobs = [(None, k) for k in keys] + [(m, k) for m in mutations for k in m.caught_by]
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
             futures = [pool.submit(_job, base, i, m, k) for i, (m, k) in enumerate(jobs)]
             futures += [pool.submit(_job, base, len(jobs) + i, m, k, catch)
@@ -456,7 +544,7 @@ def main(argv):
             continue
         caught, text = _verdict(outcome)
         missed += not caught
-        print(f"| {m.name} | `{m.target}` | {key} | {text.replace('|', '/')} |")
+        print(f"| {m.name} | `{m.where}` | {key} | {text.replace('|', '/')} |")
     total = len(jobs) - len(keys)
     print(f"\n{total - missed} of {total} mutation runs caught by an assert in their own section's "
           f"notebook.")
@@ -467,8 +555,8 @@ def main(argv):
             caught = outcome["status"] == "failed" and outcome["error"] == "AssertionError"
             audit_missed += not caught
             text = outcome["line"] if caught else f"NOT CAUGHT: {outcome['status']} {outcome.get('error', '')}"
-            change = f"`{m.old.strip()}` -> `{m.new.strip()}`".replace("|", "/").replace("\n", " ")
-            print(f"| {m.name} | {m.target} | {change} | {catch} | {text.replace('|', '/')} |")
+            change = f"`{m.pattern.strip()}` -> `{m.replacement.strip()}`".replace("|", "/").replace("\n", "; ")
+            print(f"| {m.name} | {m.where} | {change} | {catch} | {text.replace('|', '/')} |")
         print(f"\n{len(audits) - audit_missed} of {len(audits)} erratum cells fail on an assert when "
               f"their entry is made false.")
     print(f"{time.perf_counter() - started:.0f} s on {args.jobs} workers.")
