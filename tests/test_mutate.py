@@ -1,13 +1,17 @@
 """`make mutate` (tools/mutate.py) and how it finds what it changes (tools/targets.py): each
 target by where it lives and its structure, so a reformat and a renamed local variable move
-nothing; a target gone or found twice stops the run naming its row."""
+nothing; a target gone or found twice stops the run naming its row; bad arguments, a run that
+dies and a SIGTERM are each reported in one line."""
 import ast
 import doctest
 import json
+import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -247,3 +251,108 @@ def test_every_target_survives_a_reformat_and_renamed_local_variables(tmp_path):
         texts = list(texts)
         assert _normal(texts[0]) == _normal(texts[1], back.items()), row.name
         assert _normal(texts[0]) != _normal(_read(where)), row.name   # and it did mutate
+
+
+# --- the command line --------------------------------------------------------------------------
+
+def _mutate(*args, env=None):
+    return subprocess.run([sys.executable, str(ROOT / "tools" / "mutate.py"), *args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120, env=env)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--jobs", "0"], "mutate: argument --jobs: must be at least 1, got 0"),
+    (["--jobs", "-3"], "mutate: argument --jobs: must be at least 1, got -3"),
+    (["--jobs", "two"], "mutate: argument --jobs: must be a whole number of workers, got 'two'"),
+    (["--only"], "mutate: argument --only: expected at least one argument"),
+    (["--only", "no such mutation"], "mutate: --only no such mutation: no mutation's name or place "
+                                     "holds it (--list shows them)"),
+    (["stray"], "mutate: unrecognized arguments: stray"),
+])
+def test_odd_arguments_are_refused_in_one_line(args, message):
+    result = _mutate(*args)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.startswith(message) and result.stderr.count("\n") == 1, result.stderr
+
+
+def test_only_selects_mutations_and_erratum_cells():
+    result = _mutate("--list", "--only", "E24")
+    assert result.returncode == 0
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith("(15) printed with -d omega (E24 wrong): 05_error_dynamics:printed_15")
+    assert [line.split(":")[0] for line in lines[1:]] == ["E24"] * 4
+
+
+def _killer(tmp_path, code):
+    """A copy of ddmr whose notebook 00 runs `code` in its second cell."""
+    import nbformat
+    shutil.copytree(ROOT / "ddmr", tmp_path / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
+    (tmp_path / "derivations").mkdir()
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("x = 1"),
+                                         nbformat.v4.new_code_cell(code)])
+    nbformat.write(nb, tmp_path / mutate.NB["00_parameters"])
+    return tmp_path
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("code, detail", [
+    ("import os, signal\nos.kill(os.getpid(), signal.SIGKILL)", "killed by SIGKILL"),
+    ("import os\nos._exit(3)", "exit status 3 (nothing on stderr)"),
+])
+def test_a_run_that_dies_is_reported_by_how_it_died(tmp_path, code, detail):
+    (outcome,) = mutate._run(_killer(tmp_path, code), "00_parameters")
+    assert outcome["status"] == "died" and outcome["detail"].startswith(detail)
+    assert mutate._verdict(outcome) == f"NOT CAUGHT: the run died: {outcome['detail']}"
+
+
+@pytest.mark.slow
+def test_sigterm_removes_the_copies_and_ends_the_runs(tmp_path):
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    process = subprocess.Popen([sys.executable, str(ROOT / "tools" / "mutate.py"), "--only",
+                                "Christoffel", "--jobs", "1"], cwd=ROOT, env=env, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob("ddmr-mutate-*/m*/derivations")) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert list(tmp_path.glob("ddmr-mutate-*")), "the run never started"
+    time.sleep(2)   # derivations/02 runs for about 20 s
+    process.send_signal(signal.SIGTERM)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, (stdout, stderr)
+    assert stderr == "mutate: interrupted; the temporary copies are removed\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def _report(monkeypatch, capsys, outcome_of):
+    """_run_all's tables and exit status when each run's outcome is outcome_of(mutation, steps)."""
+    monkeypatch.setattr(mutate, "_job", lambda base, index, m, key, steps=(): [
+        dict(outcome_of(m, steps), seconds=1.0) for _ in range(max(len(steps), 1))])
+    args = type("Args", (), {"jobs": 1})
+    rows = [m for m in mutate.MUTATIONS if m.name == "Table I's I"]
+    audits = [m for m in mutate.ERRATUM_CELLS if m.name == "E11"]
+    status = mutate._run_all(args, rows, audits)
+    return status, capsys.readouterr().out
+
+
+CAUGHT = {"status": "failed", "error": "AssertionError", "cell": 7, "step": "# step: s", "line": "assert x"}
+
+
+def test_all_caught_exits_0(monkeypatch, capsys):
+    status, out = _report(monkeypatch, capsys, lambda m, steps: CAUGHT if m else {"status": "passed"})
+    assert status == 0 and "1 of 1 mutation runs caught" in out and "1 of 1 erratum cells" in out
+
+
+@pytest.mark.parametrize("outcome_of, says", [
+    (lambda m, steps: {"status": "passed"}, "| Table I's I | `00_parameters:printed_m_and_I` | "
+                                             "00_parameters | NOT CAUGHT: the run passes |"),
+    (lambda m, steps: (CAUGHT if m else {"status": "died", "detail": "killed by SIGKILL"}),
+     "| 00_parameters | FAILS: the run died: killed by SIGKILL (1 s) |"),
+    (lambda m, steps: (CAUGHT if m else CAUGHT if not steps else {"status": "passed"}),
+     "| 00_parameters | FAILS: AssertionError in cell 7 (s): assert x (1 s) |"),
+    (lambda m, steps: (CAUGHT if m else {"status": "passed"} if not steps else CAUGHT),
+     "unmutated, the marked step 02_dynamics_about_A:printed_I FAILS: AssertionError in cell 7 "
+     "(s): assert x"),
+])
+def test_a_miss_or_a_failing_unmutated_run_exits_1_and_says_which(monkeypatch, capsys, outcome_of, says):
+    status, out = _report(monkeypatch, capsys, outcome_of)
+    assert status == 1 and says in out, out

@@ -12,15 +12,16 @@ another exception, is reported as not caught; nbval's comparison of outputs play
 
 Then each `# erratum En` cell is audited on its own (ERRATUM_CELLS): a mutation makes the
 entry false, and the marked step, run with only the steps it names (tools/cells.py), must fail
-on an assert.
+on an assert (and pass unmutated).
 
 Each target is found by where it lives and by its structure, never by its text
 (tools/targets.py): a reformat, or a renamed local variable, moves nothing.  A row whose target
 is gone, or found twice, stops the run before anything runs, naming the row.
 
 First the unmutated notebooks run the same way, and must pass.  The tracked files are never
-written; the temporary folder is removed on exit, Ctrl-C included.  Exit status 1 when a
-mutation is not caught.  About 3 minutes on 2 idle cores (6 on a loaded machine).
+written; the temporary folder is removed on exit, Ctrl-C and SIGTERM included.  Exit status 1
+when a mutation is not caught, 2 for a bad argument or a target not found.  About 3 minutes on
+2 idle cores (6 on a loaded machine).
 """
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -425,102 +427,164 @@ print(json.dumps({"status": "passed"}))
 '''
 
 
+#: Runs the steps named after the notebook, each with only the steps it names; one line each.
 STEP_RUNNER = r'''
-import json, sys
+import json, sys, traceback
 import matplotlib
 matplotlib.use("Agg")
-sys.path.insert(0, sys.argv[3])
+sys.path.insert(0, sys.argv[2])
 import cells
 notebook = cells.parse(sys.argv[1])
-outcome = cells.StepRunner(notebook).run(notebook.step(sys.argv[2]))
-line = ""
-if outcome.error is not None and outcome.error.__traceback__ is not None:
-    import traceback
-    step = notebook.step(sys.argv[2])
-    sources = {":" + step.name: step.source, ":" + step.name + ":checks": step.checks}
-    frames = [(f, sources[k]) for f in traceback.extract_tb(outcome.error.__traceback__)
-              for k in sources if f.filename.endswith(k)]
-    if frames:
-        frame, source = frames[-1]
-        line = source.splitlines()[frame.lineno - 1].strip()
-print(json.dumps({"status": "passed" if outcome.ok else "failed", "error": type(outcome.error).__name__,
-                  "cell": sys.argv[2], "step": sys.argv[2], "line": line}))
+runner = cells.StepRunner(notebook)
+for name in sys.argv[3:]:
+    step = notebook.step(name)
+    outcome = runner.run(step)
+    line = ""
+    if outcome.error is not None and outcome.error.__traceback__ is not None:
+        sources = {":" + step.name: step.source, ":" + step.name + ":checks": step.checks}
+        frames = [(f, sources[k]) for f in traceback.extract_tb(outcome.error.__traceback__)
+                  for k in sources if f.filename.endswith(k)]
+        if frames:
+            frame, source = frames[-1]
+            line = source.splitlines()[frame.lineno - 1].strip()
+    print(json.dumps({"status": "passed" if outcome.ok else "failed", "cell": name, "step": name,
+                      "error": type(outcome.error).__name__, "line": line}), flush=True)
 '''
-
 
 _RUNNING = set()   # the notebook runs under way, ended on Ctrl-C
 _STOPPING = False
+TIMEOUT = 300      # seconds for one notebook's run (about 60 on a loaded machine)
 
 
-def _run(folder: pathlib.Path, key: str, timeout=300, step=None) -> dict:
+def _died(process, stderr: str) -> dict:
+    if process.returncode < 0:
+        try:
+            how = signal.Signals(-process.returncode).name
+        except ValueError:
+            how = f"signal {-process.returncode}"
+        return {"status": "died", "detail": f"killed by {how}"}
+    last = next((line.strip() for line in reversed(stderr.splitlines()) if line.strip()), "")
+    said = f": {last[:200]}" if last else " (nothing on stderr)"
+    return {"status": "died", "detail": f"exit status {process.returncode}{said}"}
+
+
+def _run(folder: pathlib.Path, key: str, steps=(), timeout=TIMEOUT) -> list[dict]:
+    """The outcome of running notebook `key` in the copy (or of each of its `steps`)."""
     # the mutated ddmr's generated functions are cached in the copy, not beside the real ones
     env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1",
                DDMR_CACHE_DIR=str(folder / ".ddmr-cache"))
-    command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if step is None else
-               [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), step, str(ROOT / "tools")])
+    command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if not steps else
+               [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), str(ROOT / "tools"), *steps])
+    count = max(len(steps), 1)
     if _STOPPING:
-        return {"status": "interrupted"}
+        return [{"status": "interrupted"}] * count
     process = subprocess.Popen(command, cwd=folder / DERIVATIONS, env=env, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     _RUNNING.add(process)
     try:
-        stdout, stderr = process.communicate(timeout=timeout)
+        stdout, stderr = process.communicate(timeout=timeout * count)
     except subprocess.TimeoutExpired:
         process.kill()
         process.communicate()
-        return {"status": "timeout"}
+        return [{"status": "timeout", "detail": f"after {timeout * count} s"}] * count
     finally:
         _RUNNING.discard(process)
-    lines = [line for line in stdout.splitlines() if line.startswith('{"status"')]
-    if not lines:
-        return {"status": "crashed", "detail": stderr[-500:]}
-    return json.loads(lines[-1])
+    found = [json.loads(line) for line in stdout.splitlines() if line.startswith('{"status"')]
+    if len(found) < count:   # the run ended early: say how, for each step it did not report
+        found += [_died(process, stderr)] * (count - len(found))
+    return found
 
 
-def _job(base: pathlib.Path, index: int, mutation: Mutation | None, key: str, step=None) -> dict:
+def _job(base: pathlib.Path, index: int, mutation: Mutation | None, key: str, steps=()) -> list[dict]:
+    if _STOPPING:
+        return [{"status": "interrupted"}] * max(len(steps), 1)
     folder = base / f"m{index:02d}-{key[:2]}"
     folder.mkdir()
-    _prepare(folder, mutation)
-    start = time.perf_counter()
-    outcome = _run(folder, key, step=step)
-    outcome["seconds"] = time.perf_counter() - start
-    shutil.rmtree(folder, ignore_errors=True)
-    return outcome
+    try:
+        _prepare(folder, mutation)
+        start = time.perf_counter()
+        outcomes = _run(folder, key, steps)
+        for outcome in outcomes:
+            outcome["seconds"] = time.perf_counter() - start
+        return outcomes
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
-def _verdict(outcome: dict) -> tuple[bool, str]:
-    if outcome["status"] == "failed" and outcome["error"] == "AssertionError":
-        step = outcome["step"].removeprefix("# step: ").removeprefix("# checks: ").split(" |")[0]
-        return True, f"cell {outcome['cell']} ({step}): {outcome['line']}"
+def _caught(outcome: dict) -> bool:
+    return outcome["status"] == "failed" and outcome["error"] == "AssertionError"
+
+
+_HOW = {"died": "the run died", "timeout": "the run timed out", "interrupted": "the run was interrupted",
+        "setup": "the run could not start"}
+
+
+def _how(outcome: dict) -> str:
+    """What a run that was not caught did, in one line."""
     if outcome["status"] == "failed":
-        return False, f"NOT CAUGHT by an assert: {outcome['error']} in cell {outcome['cell']}: {outcome['line']}"
-    return False, f"NOT CAUGHT ({outcome['status']}) {outcome.get('detail', '')}".strip()
+        step = outcome["step"].removeprefix("# step: ").removeprefix("# checks: ").split(" |")[0]
+        return f"{outcome['error']} in cell {outcome['cell']} ({step}): {outcome['line']}"
+    if outcome["status"] == "passed":
+        return "the run passes"
+    detail = outcome.get("detail")
+    return _HOW.get(outcome["status"], outcome["status"]) + (f": {detail}" if detail else "")
 
 
-def main(argv):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
-    parser.add_argument("--only", nargs="*", help="names (substrings) of mutations to run")
-    parser.add_argument("--list", action="store_true", help="list the mutations and exit")
-    args = parser.parse_args(argv)
-    mutations = [m for m in MUTATIONS if not args.only or any(o in m.name for o in args.only)]
-    if args.list:
-        for m in mutations:
-            print(f"{m.name}: {m.where}: `{m.pattern}` -> `{m.replacement}`  [{', '.join(m.caught_by)}]")
-        return 0
-    problems = check_targets(ROOT, mutations + ([] if args.only else list(ERRATUM_CELLS)))
-    if problems:   # before anything runs
-        sys.exit("\n".join(f"mutate: {p}" for p in problems))
+def _verdict(outcome: dict) -> str:
+    """What catches a mutation, or NOT CAUGHT and what the run did, in one line."""
+    if _caught(outcome):
+        step = outcome["step"].removeprefix("# step: ").removeprefix("# checks: ").split(" |")[0]
+        return f"cell {outcome['cell']} ({step}): {outcome['line']}"
+    if outcome["status"] == "failed":
+        return f"NOT CAUGHT by an assert: {_how(outcome)}"
+    return f"NOT CAUGHT: {_how(outcome)}"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):   # one line, not argparse's usage block
+        self.exit(2, f"mutate: {message} (python tools/mutate.py --help)\n")
+
+
+def _jobs(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number of workers, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _selected(only, rows):
+    return [r for r in rows if not only or any(o in r.name or o in r.where for o in only)]
+
+
+def _refuse(message: str) -> int:
+    print("\n".join(f"mutate: {line}" for line in message.splitlines()), file=sys.stderr)
+    return 2
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _run_all(args, mutations, audits):
+    """Run the unmutated notebooks, the mutations and the audits; print the tables; exit status."""
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="ddmr-mutate-") as tmp:
         base = pathlib.Path(tmp)
-        audits = [] if args.only else [(m, m.where.split(":")[0], m.caught_by[0]) for m in ERRATUM_CELLS]
         keys = sorted({k for m in mutations for k in m.caught_by})
         jobs = [(None, k) for k in keys] + [(m, k) for m in mutations for k in m.caught_by]
+        marked = {}   # notebook -> the marked steps of its audits, each also run unmutated once
+        for m in audits:
+            steps = marked.setdefault(m.where.split(":")[0], [])
+            steps += [s for s in m.caught_by if s not in steps]
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
             futures = [pool.submit(_job, base, i, m, k) for i, (m, k) in enumerate(jobs)]
-            futures += [pool.submit(_job, base, len(jobs) + i, m, k, catch)
-                        for i, (m, k, catch) in enumerate(audits)]
+            futures += [pool.submit(_job, base, len(futures) + i, None, k, tuple(steps))
+                        for i, (k, steps) in enumerate(sorted(marked.items()))]
+            futures += [pool.submit(_job, base, len(futures) + i, m, m.where.split(":")[0], m.caught_by)
+                        for i, m in enumerate(audits)]
             try:
                 outcomes = [f.result() for f in futures]
             except KeyboardInterrupt:
@@ -530,41 +594,80 @@ def main(argv):
                 for process in list(_RUNNING):
                     process.kill()
                 raise
-    baseline_ok = True
-    print("| notebook | unmutated run |\n| --- | --- |")
-    for (m, key), outcome in zip(jobs, outcomes):
+    runs, rest = outcomes[:len(jobs)], outcomes[len(jobs):]
+    baselines, audit_runs = rest[:len(marked)], rest[len(marked):]
+    failures = 0
+    if keys:
+        print("| notebook | unmutated run |\n| --- | --- |")
+    for (m, key), (outcome,) in zip(jobs, runs):
         if m is None:
             ok = outcome["status"] == "passed"
-            baseline_ok &= ok
-            print(f"| {key} | {'passes' if ok else 'FAILS: ' + json.dumps(outcome)} ({outcome['seconds']:.0f} s) |")
-    print("\n| mutation | target | notebook | caught by |\n| --- | --- | --- | --- |")
+            failures += not ok
+            text = "passes" if ok else f"FAILS: {_how(outcome)}"
+            print(f"| {key} | {text.replace('|', '/')} ({outcome.get('seconds', 0):.0f} s) |")
     missed = 0
-    for (m, key), outcome in zip(jobs, outcomes):
-        if m is None:
-            continue
-        caught, text = _verdict(outcome)
-        missed += not caught
-        print(f"| {m.name} | `{m.where}` | {key} | {text.replace('|', '/')} |")
+    if mutations:
+        print("\n| mutation | target | notebook | caught by |\n| --- | --- | --- | --- |")
+    for (m, key), (outcome,) in zip(jobs, runs):
+        if m is not None:
+            missed += not _caught(outcome)
+            print(f"| {m.name} | `{m.where}` | {key} | {_verdict(outcome).replace('|', '/')} |")
     total = len(jobs) - len(keys)
-    print(f"\n{total - missed} of {total} mutation runs caught by an assert in their own section's "
-          f"notebook.")
+    if mutations:
+        print(f"\n{total - missed} of {total} mutation runs caught by an assert in their own section's "
+              f"notebook.")
+    for (key, steps), outcomes_ in zip(sorted(marked.items()), baselines):
+        for step, outcome in zip(steps, outcomes_):
+            if outcome["status"] != "passed":
+                failures += 1
+                print(f"\nunmutated, the marked step {key}:{step} FAILS: {_how(outcome)}")
     audit_missed = 0
     if audits:
         print("\n| erratum | mutated step | mutation | marked step | caught by |\n| --- | --- | --- | --- | --- |")
-        for (m, key, catch), outcome in zip(audits, outcomes[len(jobs):]):
-            caught = outcome["status"] == "failed" and outcome["error"] == "AssertionError"
-            audit_missed += not caught
-            text = outcome["line"] if caught else f"NOT CAUGHT: {outcome['status']} {outcome.get('error', '')}"
+        for m, (outcome,) in zip(audits, audit_runs):
+            audit_missed += not _caught(outcome)
+            text = outcome["line"] if _caught(outcome) else _verdict(outcome)
             change = f"`{m.pattern.strip()}` -> `{m.replacement.strip()}`".replace("|", "/").replace("\n", "; ")
-            print(f"| {m.name} | {m.where} | {change} | {catch} | {text.replace('|', '/')} |")
+            print(f"| {m.name} | {m.where} | {change} | {m.caught_by[0]} | {text.replace('|', '/')} |")
         print(f"\n{len(audits) - audit_missed} of {len(audits)} erratum cells fail on an assert when "
               f"their entry is made false.")
     print(f"{time.perf_counter() - started:.0f} s on {args.jobs} workers.")
-    return 0 if baseline_ok and not missed and not audit_missed else 1
+    return 0 if not failures and not missed and not audit_missed else 1
+
+
+def main(argv):
+    parser = _Parser(prog="mutate", description=__doc__.splitlines()[0])
+    parser.add_argument("--jobs", type=_jobs, default=os.cpu_count() or 2,
+                        help="notebooks run at once (default: the number of cores)")
+    parser.add_argument("--only", nargs="+", metavar="NAME",
+                        help="run only the rows whose name or place holds one of these strings "
+                             "(an erratum, such as E24, selects its erratum cells)")
+    parser.add_argument("--list", action="store_true", help="list the mutations and exit")
+    args = parser.parse_args(argv)
+    mutations, audits = _selected(args.only, MUTATIONS), _selected(args.only, ERRATUM_CELLS)
+    if not mutations and not audits:
+        return _refuse(f"--only {' '.join(args.only)}: no mutation's name or place holds it "
+                       f"(--list shows them)")
+    if args.list:
+        for m in mutations + audits:
+            print(f"{m.name}: {m.where}: `{m.pattern}` -> `{m.replacement}`  [{', '.join(m.caught_by)}]")
+        return 0
+    problems = check_targets(ROOT, mutations + audits)   # before anything runs
+    if problems:
+        return _refuse("\n".join(problems))
+    signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        return _run_all(args, mutations, audits)
+    except OSError as error:
+        return _refuse(f"the temporary copies could not be written ({error})")
 
 
 if __name__ == "__main__":
     try:
         sys.exit(main(sys.argv[1:]))
     except KeyboardInterrupt:
-        sys.exit("interrupted; the temporary copies are removed")
+        print("mutate: interrupted; the temporary copies are removed", file=sys.stderr)
+        sys.exit(130)
+    except BrokenPipeError:   # `--list | head`: the reader left
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(1)
