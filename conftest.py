@@ -3,8 +3,9 @@
 Every file the code under test writes through ddmr.plotting (figures, tables, key_numbers.json)
 goes to a temporary folder: $DDMR_FIGURES_DIR is set for the whole run, and, before nbval starts
 a notebook's kernel, to a folder of that notebook's own.  After the notebook's last cell one more
-test item, "written files", holds each file it wrote against the file of the same name in the
-tree's figures/ (what `make reproduce` last wrote; tools/outputs.py says how strictly).
+test item, "written files", demands the files tools/outputs.py's WRITTEN declares for the
+notebook, and no other, and holds each against the file of the same name in the tree's figures/
+(what `make reproduce` last wrote; tools/outputs.py says how strictly).
 """
 from __future__ import annotations
 
@@ -54,15 +55,19 @@ def _folder(config, notebook) -> pathlib.Path:
 
 
 class WrittenFiles(pytest.Item):
-    """After a notebook's cells: what it wrote stands for the tree's figures/."""
+    """After a notebook's cells: it wrote the files tools/outputs.py's WRITTEN declares for it,
+    and each stands for the tree's figures/."""
 
     def runtest(self):
-        found = outputs.differences(_folder(self.config, self.parent), ROOT / "figures")
+        notebook = pathlib.Path(str(self.parent.path)).resolve().relative_to(ROOT).as_posix()
+        found = outputs.differences(_folder(self.config, self.parent), ROOT / "figures",
+                                    outputs.expected_files(notebook))
         if found:
             raise AssertionError(
-                f"{self.parent.name} wrote files that differ from the tree's figures/:\n  "
+                f"{self.parent.name}'s written files do not stand for the tree's figures/:\n  "
                 + "\n  ".join(found) + "\nRun `make reproduce` and commit what it writes, or "
-                "find what changed the figure.")
+                "find what changed the figure (or what the notebook writes: tools/outputs.py's "
+                "WRITTEN).")
 
     def reportinfo(self):
         return self.path, None, f"{self.parent.name}::written files"

@@ -5,6 +5,7 @@ import importlib.util
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -112,3 +113,104 @@ def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     assert {p.name for p in (tmp_path / "figures").iterdir()} == {
         "fig3_path.svg", "fig3_path.png", "key_numbers.json"}
     assert {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()} == before
+
+
+# --- what each notebook must write, and a folder that is not there ---------------------------------
+
+def _outputs(*args):
+    return subprocess.run([sys.executable, str(ROOT / "tools" / "outputs.py"), *map(str, args)],
+                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+
+
+@pytest.mark.parametrize("case", ["missing", "a file", "figures missing", "figures a file"])
+def test_the_command_refuses_a_folder_that_is_not_there(tmp_path, case):
+    written, figures = tmp_path / "written", tmp_path / "figures"
+    written.mkdir()
+    (written / "key_numbers.json").write_text("{}")
+    figures.mkdir()
+    bad = written if case in ("missing", "a file") else figures
+    shutil.rmtree(bad)
+    if case.endswith("a file"):
+        bad.write_text("{}")
+    result = _outputs(written, figures)
+    assert result.returncode == 2 and result.stdout == "", result
+    kind = "no such folder" if "missing" in case else "not a folder"
+    assert result.stderr.startswith(f"outputs: {bad}: {kind}") and result.stderr.count("\n") == 1
+
+
+def test_the_command_on_an_empty_folder_says_nothing_was_written(tmp_path):
+    result = _outputs(tmp_path)
+    assert result.returncode == 1 and "every written file stands" not in result.stdout
+    assert result.stderr == f"outputs: {tmp_path}: no file was written there, so nothing stands for figures/\n"
+
+
+@pytest.mark.parametrize("args", [[], ["a", "b", "c"], ["-x", "a"], ["a", "--notebook"]])
+def test_the_command_refuses_odd_arguments(args):
+    result = _outputs(*args)
+    assert result.returncode == 2 and "Traceback" not in result.stderr and "Usage:" in result.stderr
+
+
+def test_a_notebook_that_wrote_nothing_or_something_else_is_named(tmp_path):
+    expected = outputs.expected_files("derivations/01_kinematics_and_constraints.ipynb")
+    assert expected == ("robot_schematic.png", "robot_schematic.svg")
+    assert outputs.differences(tmp_path, ROOT / "figures", expected) == [
+        "figures/robot_schematic.png: not written (tools/outputs.py's WRITTEN expects it)",
+        "figures/robot_schematic.svg: not written (tools/outputs.py's WRITTEN expects it)"]
+    for name in expected:
+        shutil.copy(ROOT / "figures" / name, tmp_path)
+    assert outputs.differences(tmp_path, ROOT / "figures", expected) == []
+    shutil.copy(ROOT / "figures" / "key_numbers.json", tmp_path)
+    (tmp_path / ".robot_schematic.svg.k2j3.tmp.svg").write_text("<svg")   # a killed write's
+    assert outputs.differences(tmp_path, ROOT / "figures", expected) == [
+        "figures/.robot_schematic.svg.k2j3.tmp.svg: a temporary file left by a write that was killed",
+        "figures/key_numbers.json: written, but not one of the files tools/outputs.py's WRITTEN "
+        "declares for it"]
+    # a notebook of the tree that WRITTEN does not name writes nothing; elsewhere, no demand
+    assert outputs.expected_files("derivations/05_error_dynamics.ipynb") == ()
+    assert outputs.expected_files("exercises/01_kinematics_and_constraints.ipynb") is None
+
+
+def test_each_file_of_figures_is_written_by_one_notebook():
+    declared = [name for names in outputs.WRITTEN.values() for name in names]
+    assert len(declared) == len(set(declared)), "a file declared for two notebooks"
+    in_figures = sorted(p.name for p in (ROOT / "figures").iterdir() if not p.name.startswith("."))
+    assert sorted(declared) == in_figures, "figures/ and tools/outputs.py's WRITTEN disagree"
+    assert all((ROOT / notebook).is_file() for notebook in outputs.WRITTEN)
+
+
+def _tree(tmp_path, code):
+    """A checkout of one notebook (at derivations/01's place, running `code`), the root
+    conftest.py, tools/outputs.py and figures/'s robot schematic."""
+    import nbformat
+    shutil.copy(ROOT / "conftest.py", tmp_path)
+    (tmp_path / "tools").mkdir()
+    shutil.copy(ROOT / "tools" / "outputs.py", tmp_path / "tools")
+    (tmp_path / "figures").mkdir()
+    for name in ("robot_schematic.png", "robot_schematic.svg"):
+        shutil.copy(ROOT / "figures" / name, tmp_path / "figures")
+    (tmp_path / "pytest.ini").write_text("[pytest]\naddopts = -p no:cacheprovider\n")
+    (tmp_path / "derivations").mkdir()
+    notebook = tmp_path / "derivations" / "01_kinematics_and_constraints.ipynb"
+    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(code)]), notebook)
+    env = {k: v for k, v in os.environ.items() if k != plotting.OUTPUT_VARIABLE}
+    return subprocess.run([sys.executable, "-m", "pytest", "--nbval", "-p", "no:xdist", "-q",
+                           str(notebook)], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+COPY = ("import os, shutil\nfor name in {names}:\n"
+        "    shutil.copy('{figures}/' + name, os.environ['DDMR_FIGURES_DIR'])")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("names, failing", [
+    ((), ["robot_schematic.png: not written", "robot_schematic.svg: not written"]),
+    (("robot_schematic.png", "robot_schematic.svg"), []),
+    (("robot_schematic.svg",), ["robot_schematic.png: not written"]),
+], ids=["nothing written", "both", "one missing"])
+def test_the_written_files_item_fails_a_notebook_that_did_not_write_its_files(tmp_path, names, failing):
+    result = _tree(tmp_path, COPY.format(names=names, figures=tmp_path / "figures"))
+    assert (result.returncode == 0) == (not failing), result.stdout[-3000:]
+    assert "written files" in result.stdout or not failing
+    for line in failing:
+        assert f"figures/{line}" in result.stdout, result.stdout[-3000:]

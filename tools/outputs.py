@@ -1,10 +1,11 @@
 """Compare the files a test run wrote with the working tree's figures/ (what `make reproduce` wrote).
 
-Usage: python tools/outputs.py WRITTEN_DIR [FIGURES_DIR]
+Usage: python tools/outputs.py WRITTEN_DIR [FIGURES_DIR] [--notebook NOTEBOOK]
 
 Under `make test` every notebook writes to a folder of its own ($DDMR_FIGURES_DIR, set by the
-root conftest.py), never into the tree; afterwards each file it wrote is held against the file
-of the same name in figures/:
+root conftest.py), never into the tree; afterwards the files it wrote must be the ones WRITTEN
+declares for it (a notebook of derivations/, reproduce/ or extensions/ that WRITTEN does not
+name writes none), and each is held against the file of the same name in figures/:
 
 - text (.json, .md, .txt, .csv): byte for byte;
 - .svg: the same elements in the same order, each number within SVG_TOLERANCE pixels, after
@@ -102,23 +103,122 @@ def file_difference(written: pathlib.Path, published: pathlib.Path) -> str | Non
     return None if written.read_bytes() == published.read_bytes() else "its bytes differ"
 
 
-def differences(written_dir, figures_dir) -> list[str]:
-    """One line per file under written_dir that does not stand for its namesake in figures_dir."""
-    written_dir, figures_dir = pathlib.Path(written_dir), pathlib.Path(figures_dir)
+def _figures(*names):
+    """The files ddmr.plotting.save_figure writes for each name."""
+    return tuple(f"{name}.{suffix}" for name in names for suffix in ("png", "svg"))
+
+
+def _with_first_two_seconds(*names):
+    return tuple(n for name in names for n in (name, f"{name}_0-2s"))
+
+
+#: The files each notebook writes into figures/ (at `make reproduce`; under `make test`, into
+#: a folder of its own).  A notebook of NOTEBOOK_FOLDERS that is not named here writes none.
+WRITTEN = {
+    "derivations/01_kinematics_and_constraints.ipynb": _figures("robot_schematic"),
+    "reproduce/01_main_scenario.ipynb": _figures("fig3_path", *_with_first_two_seconds(
+        "fig4_coordinates", "fig5_linear_velocity", "fig6_angular_velocity", "fig7_control_input",
+        "fig8_wheel_torques", "fig9_tracking_errors")) + ("key_numbers.json",),
+    "reproduce/02_quoted_numbers.ipynb": ("paper_vs_reproduction.md", "readings_vs_quotes.md",
+                                          *_figures("readings_settling_time")),
+    "reproduce/03_readings.ipynb": _figures(
+        "readings_errors", "readings_torques", "readings_error_frames",
+        "readings_finite_difference_torques", "readings_finite_difference_errors"),
+    "reproduce/05_robot_animation.ipynb": ("robot_animation.gif",),
+    "extensions/01_batch_simulator.ipynb": _figures("ext_batch_starts"),
+    "extensions/02_model_mismatch.ipynb": _figures("ext_mismatch"),
+    "extensions/03_actuator_limits.ipynb": _figures("ext_actuator_limits"),
+    "extensions/04_disturbances.ipynb": _figures("ext_disturbances"),
+    "extensions/05_gain_sweep.ipynb": _figures("ext_gain_sweep"),
+    "extensions/06_point_A_controller.ipynb": _figures("ext_point_A"),
+    "extensions/07_contact_physics.ipynb": _figures(
+        "ext_contact_open_loop", "ext_contact_closed_loop", "ext_contact_friction")
+    + ("contact_physics.json",),
+}
+NOTEBOOK_FOLDERS = ("derivations", "reproduce", "extensions")
+
+
+def expected_files(notebook: str) -> tuple | None:
+    """The files the notebook at `notebook` (relative to the checkout) must write, or None for a
+    notebook outside NOTEBOOK_FOLDERS (a copy, a student version: whatever it writes is held
+    against figures/, and nothing is demanded)."""
+    notebook = pathlib.PurePosixPath(notebook).as_posix()
+    if notebook.split("/")[0] not in NOTEBOOK_FOLDERS:
+        return None
+    return WRITTEN.get(notebook, ())
+
+
+class OutputsError(ValueError):
+    """A folder to compare that is missing or is not a folder."""
+
+
+def _folder(path, what: str) -> pathlib.Path:
+    path = pathlib.Path(path)
+    if not path.exists():
+        raise OutputsError(f"{path}: no such folder ({what})")
+    if not path.is_dir():
+        raise OutputsError(f"{path}: not a folder ({what})")
+    return path
+
+
+def _temporary(path: pathlib.Path) -> bool:
+    """A temporary file of ddmr.files.atomic_path (".NAME.RANDOM.tmp.SUFFIX"), left by a kill."""
+    return path.name.startswith(".") and ".tmp" in path.name
+
+
+def differences(written_dir, figures_dir, expected=None) -> list[str]:
+    """One line per file under written_dir that does not stand for its namesake in figures_dir,
+    and, when `expected` (file names relative to the folders) is given, per expected file not
+    written and per file written that is not expected.  OutputsError for a missing folder."""
+    written_dir = _folder(written_dir, "the files written")
+    figures_dir = _folder(figures_dir, "the figures to compare with")
     found = []
-    for path in sorted(p for p in written_dir.rglob("*") if p.is_file()):
-        relative = path.relative_to(written_dir)
-        why = file_difference(path, figures_dir / relative)
+    written = sorted(p for p in written_dir.rglob("*") if p.is_file())
+    names = {p.relative_to(written_dir).as_posix() for p in written}
+    for path in written:
+        relative = path.relative_to(written_dir).as_posix()
+        if _temporary(path):
+            why = "a temporary file left by a write that was killed"
+        elif expected is not None and relative not in expected:
+            why = "written, but not one of the files tools/outputs.py's WRITTEN declares for it"
+        else:
+            why = file_difference(path, figures_dir / relative)
         if why is not None:
-            found.append(f"figures/{relative.as_posix()}: {why}")
+            found.append(f"figures/{relative}: {why}")
+    for relative in sorted(set(expected or ()) - names):
+        found.append(f"figures/{relative}: not written (tools/outputs.py's WRITTEN expects it)")
     return found
 
 
 def main(argv):
-    if not 1 <= len(argv) <= 2:
-        sys.exit(__doc__.split("\n\n")[1])
+    usage = __doc__.split("\n\n")[1]
+    notebook = None
+    if "--notebook" in argv:
+        at = argv.index("--notebook")
+        if at + 1 >= len(argv):
+            print(f"outputs: --notebook needs a notebook's path\n{usage}", file=sys.stderr)
+            return 2
+        notebook, argv = argv[at + 1], argv[:at] + argv[at + 2:]
+    if not 1 <= len(argv) <= 2 or any(a.startswith("-") for a in argv):
+        print(usage, file=sys.stderr)
+        return 2
     root = pathlib.Path(__file__).resolve().parent.parent
-    found = differences(argv[0], argv[1] if len(argv) == 2 else root / "figures")
+    expected = None
+    if notebook is not None:
+        path = pathlib.Path(notebook).resolve()
+        if not path.is_relative_to(root):
+            print(f"outputs: {notebook}: not a notebook of this checkout ({root})", file=sys.stderr)
+            return 2
+        expected = expected_files(path.relative_to(root).as_posix())
+    try:
+        found = differences(argv[0], argv[1] if len(argv) == 2 else root / "figures", expected)
+    except OutputsError as error:
+        print(f"outputs: {error}", file=sys.stderr)
+        return 2
+    if expected is None and not any(p.is_file() for p in pathlib.Path(argv[0]).rglob("*")):
+        print(f"outputs: {argv[0]}: no file was written there, so nothing stands for figures/",
+              file=sys.stderr)
+        return 1
     print("\n".join(found) or "every written file stands for its namesake in figures/")
     return 1 if found else 0
 
