@@ -1,13 +1,16 @@
 """The repository's tools: tools/run_notebooks.py and tools/errata.py name the file they cannot
-read or write (and the runner checks before running), the runner keeps a notebook whose cell fails;
-the build folder is ignored."""
+read or write (and the runner checks before running), the runner keeps a notebook whose cell fails,
+writes through a symlink, and reports a kernel that dies, a cell that never ends and a kill in one
+line, leaving no temporary file and no kernel behind; the build folder is ignored."""
 import contextlib
 import importlib.util
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -181,3 +184,101 @@ def test_the_python_floor_is_what_the_pins_need():
     lowest = next(v for v in candidates if all(s.contains(v) for s in needs.values()))
     assert floor == f">={lowest}", sorted(n for n, s in needs.items() if not s.contains("3.11.0"))
     assert (ROOT / "README.md").read_text().count(f"Python {lowest} or newer") >= 1
+
+
+# --- run_notebooks.py: a symlink, a kernel that dies, a cell that never ends, a kill --------------
+
+def _notebook(path, *sources):
+    import nbformat
+    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(s) for s in sources]), path)
+    return path
+
+
+def _leftovers(*folders):
+    return sorted(p.name for folder in folders for p in folder.iterdir() if ".tmp" in p.name)
+
+
+@pytest.mark.slow
+def test_runner_writes_through_a_symlinked_notebook(tmp_path):
+    (tmp_path / "real").mkdir()
+    target = _notebook(tmp_path / "real" / "nb.ipynb", "print(6 * 7)")
+    link = tmp_path / "link.ipynb"
+    link.symlink_to(pathlib.Path("real") / "nb.ipynb")
+    result = _runner(link)
+    assert result.returncode == 0, result.stderr
+    assert link.is_symlink() and link.resolve() == target.resolve()
+    import nbformat
+    assert nbformat.read(target, as_version=4).cells[0].outputs[0].text == "42\n"
+    assert _leftovers(tmp_path, tmp_path / "real") == []
+
+
+@pytest.mark.slow
+def test_runner_names_a_kernel_that_dies_and_keeps_the_notebook(tmp_path):
+    path = _notebook(tmp_path / "dies.ipynb", "x = 1",
+                     "import os, sys\nprint('last words', file=sys.__stderr__, flush=True)\nos._exit(1)",
+                     "y = 2")
+    before = path.read_bytes()
+    result = _runner(path)
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert result.stderr == (f"run_notebooks: {path}: the kernel died while running cell 2 "
+                             f"(last words) (the notebook is unchanged)\n")
+    assert path.read_bytes() == before and _leftovers(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_runner_bounds_a_cell_that_never_ends(tmp_path):
+    path = _notebook(tmp_path / "slow.ipynb", "x = 1", "import time\ntime.sleep(60)", "y = 2")
+    before = path.read_bytes()
+    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
+    runner = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(runner)
+    with pytest.raises(runner.NotebookError) as error:
+        runner.run(path, timeout=3)
+    assert str(error.value) == (f"{path}: cell 2 ran longer than 3 s, the limit for a cell "
+                                f"(the notebook is unchanged)")
+    assert path.read_bytes() == before and _leftovers(tmp_path) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
+def test_a_killed_runner_leaves_no_temporary_and_no_kernel(tmp_path, sig):
+    pid = tmp_path / "kernel.pid"
+    path = _notebook(tmp_path / "long.ipynb", f"import os, time\nopen({str(pid)!r}, 'w').write("
+                     f"str(os.getpid()))\ntime.sleep(120)")
+    before = path.read_bytes()
+    process = subprocess.Popen([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), str(path)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (pid.exists() and pid.read_text()) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert _leftovers(tmp_path), "the runner had not made its temporary file"   # the writer's
+    process.send_signal(sig)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130 and stderr == (
+        f"run_notebooks: interrupted while running {path}; the notebook is unchanged\n")
+    assert path.read_bytes() == before and _leftovers(tmp_path) == []
+    kernel = int(pid.read_text())
+    deadline = time.monotonic() + 30
+    while _alive(kernel) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not _alive(kernel), "the notebook's kernel outlived the runner"
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return pathlib.Path(f"/proc/{pid}/stat").is_file() and \
+        pathlib.Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+
+
+@pytest.mark.parametrize("args, status, says", [
+    ([], 2, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
+    (["--help"], 0, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
+    (["--jobs", "2"], 2, "run_notebooks: --jobs: not an option (it takes notebooks only)"),
+])
+def test_runner_refuses_odd_arguments(args, status, says):
+    result = _runner(*args)
+    assert result.returncode == status and "Traceback" not in result.stderr
+    assert says in (result.stdout if status == 0 else result.stderr)
