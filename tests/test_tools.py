@@ -273,6 +273,15 @@ def _alive(pid):
         pathlib.Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
 
 
+@pytest.mark.skipif(shutil.which("git") is None or not (ROOT / ".git").exists(), reason="needs git")
+@pytest.mark.parametrize("name", ["reproduce/.01_main_scenario.ipynb.k3j2x9.tmp.ipynb",
+                                  "figures/.fig3_path.svg.a8b7c6.tmp.svg", "figures/.notes.q1w2e3.tmp"])
+def test_a_temporary_left_by_a_killed_writer_is_ignored_by_git(name):
+    # SIGKILL leaves ddmr.files.atomic_path's temporary behind: git must not offer to commit it
+    result = subprocess.run(["git", "check-ignore", "--no-index", "-q", name], cwd=ROOT)
+    assert result.returncode == 0, f"{name} is not ignored (.gitignore)"
+
+
 @pytest.mark.parametrize("args, status, says", [
     ([], 2, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
     (["--help"], 0, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
@@ -282,3 +291,9 @@ def test_runner_refuses_odd_arguments(args, status, says):
     result = _runner(*args)
     assert result.returncode == status and "Traceback" not in result.stderr
     assert says in (result.stdout if status == 0 else result.stderr)
+
+
+def test_interrupt_checker_refuses_arguments():
+    result = subprocess.run(["bash", str(ROOT / "tools" / "check_interrupts.sh"), "now"],
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 2 and result.stderr.startswith("Usage: tools/check_interrupts.sh")
