@@ -356,3 +356,14 @@ def test_all_caught_exits_0(monkeypatch, capsys):
 def test_a_miss_or_a_failing_unmutated_run_exits_1_and_says_which(monkeypatch, capsys, outcome_of, says):
     status, out = _report(monkeypatch, capsys, outcome_of)
     assert status == 1 and says in out, out
+
+
+@pytest.mark.parametrize("broken, row", [
+    ("derivations/05_error_dynamics.ipynb", "(14) printed as a rotation (E22 wrong)"),
+    ("ddmr/control.py", "rotation by -phi"),
+])
+def test_a_file_that_cannot_be_read_names_the_row(tmp_path, broken, row):
+    copy = _copy_of_the_tree(tmp_path)
+    (copy / broken).write_bytes(b"\xff\xfe{ not a notebook")
+    (problem,) = mutate.check_targets(copy, [m for m in ROWS if m.name == row])
+    assert problem.startswith(f"mutation {row!r} (") and "its file cannot be read (" in problem

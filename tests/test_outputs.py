@@ -214,3 +214,21 @@ def test_the_written_files_item_fails_a_notebook_that_did_not_write_its_files(tm
     assert "written files" in result.stdout or not failing
     for line in failing:
         assert f"figures/{line}" in result.stdout, result.stdout[-3000:]
+
+
+@pytest.mark.parametrize("name, written, published", [
+    ("figure.png", b"\x89PNG broken", None), ("figure.png", None, b"not a png"),
+    ("figure.svg", b"\xff\xfe\x00<svg", None), ("table.md", b"\xff\xfe\x00", None),
+    ("robot_animation.gif", b"GIF89a", None)])
+def test_a_file_that_cannot_be_read_is_a_named_difference(tmp_path, name, written, published):
+    (tmp_path / "written").mkdir()
+    (tmp_path / "figures").mkdir()
+    good = b"| a |\n" if name.endswith(".md") else None
+    for folder, content in (("written", written), ("figures", published)):
+        if content is None:
+            content = good or (ROOT / "figures" / ("robot_animation.gif" if name.endswith(".gif")
+                                                   else f"robot_schematic{pathlib.Path(name).suffix}")).read_bytes()
+        (tmp_path / folder / name).write_bytes(content)
+    (line,) = outputs.differences(tmp_path / "written", tmp_path / "figures")
+    which = "written" if published is None else "figures/'s"
+    assert line.startswith(f"figures/{name}: the {which} file cannot be read as ."), line

@@ -371,6 +371,9 @@ def mutated_files(root: pathlib.Path, mutation: Mutation) -> dict:
         return {path: targets.replace(path.read_text(), scope, mutation.pattern, mutation.replacement)}
     except targets.TargetError as error:
         raise targets.TargetError(f"{_row(mutation)}: {error}") from None
+    except (OSError, ValueError) as error:   # a file that cannot be read, a notebook not JSON
+        raise targets.TargetError(f"{_row(mutation)}: its file cannot be read "
+                                  f"({type(error).__name__}: {str(error).splitlines()[0]})") from None
 
 
 def check_targets(root: pathlib.Path, rows) -> list[str]:

@@ -86,9 +86,32 @@ def image_difference(a: pathlib.Path, b: pathlib.Path) -> str | None:
 
 
 def file_difference(written: pathlib.Path, published: pathlib.Path) -> str | None:
-    """Why `written` does not stand for `published`, or None when it does."""
+    """Why `written` does not stand for `published`, or None when it does (a file that cannot be
+    read as what its name says is a difference, named)."""
     if not published.is_file():
         return "it is not in figures/ (run `make reproduce` and commit what it writes)"
+    try:
+        return _difference(written, published)
+    except (OSError, UnicodeDecodeError, SyntaxError, ValueError) as error:
+        # PIL: UnidentifiedImageError (an OSError), SyntaxError or ValueError for a broken file
+        which = "written" if _unreadable(written) else "figures/'s"
+        return f"the {which} file cannot be read as {written.suffix or 'a file'} ({type(error).__name__})"
+
+
+def _unreadable(path: pathlib.Path) -> bool:
+    try:
+        if path.suffix.lower() in IMAGE_SUFFIXES:
+            _frames(path)
+        elif path.suffix.lower() in TEXT_SUFFIXES | {".svg"}:
+            path.read_text()
+        else:
+            path.read_bytes()
+    except (OSError, UnicodeDecodeError, SyntaxError, ValueError):
+        return True
+    return False
+
+
+def _difference(written: pathlib.Path, published: pathlib.Path) -> str | None:
     suffix = written.suffix.lower()
     if suffix in TEXT_SUFFIXES:
         if written.read_bytes() == published.read_bytes():
