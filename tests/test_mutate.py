@@ -25,6 +25,7 @@ import targets  # noqa: E402
 ROWS = mutate.MUTATIONS + mutate.ERRATUM_CELLS
 
 
+@pytest.mark.slow
 def test_every_target_is_found_once_in_the_tree():
     assert mutate.check_targets(ROOT, ROWS) == []
 
@@ -209,6 +210,7 @@ def _read(where):
     return path.read_text() if cell is None else "".join(json.loads(path.read_text())["cells"][cell]["source"])
 
 
+@pytest.mark.slow
 def test_every_target_survives_a_reformat_and_renamed_local_variables(tmp_path):
     """The issue's case: ddmr (and the notebooks) reformatted by ruff at another line length,
     a local variable renamed in every target's function (or cell) that binds one; every row is

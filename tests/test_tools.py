@@ -282,6 +282,7 @@ def test_a_temporary_left_by_a_killed_writer_is_ignored_by_git(name):
     assert result.returncode == 0, f"{name} is not ignored (.gitignore)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args, status, says", [
     ([], 2, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
     (["--help"], 0, "Usage: python tools/run_notebooks.py NOTEBOOK [NOTEBOOK ...]"),
