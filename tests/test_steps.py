@@ -84,28 +84,37 @@ def _notebook(tmp_path, *code_cells, markdown_at=()):
 
 SOLVED = "# step: b | needs: a\n### BEGIN SOLUTION\ny = x + 1\n### END SOLUTION"
 CHECKS = '# checks: b\nassert y == 2, "y: should be x + 1"'
+LOCKED_A = '# step: a\nx = 1'
+LOCKED_CHECKS = '# checks: a\nassert x == 1, "x: should be 1"'
 
 
 def test_the_layout_parses(tmp_path):
-    ok = _notebook(tmp_path, "import math", _cell('# step: a\nx = 1\nassert x == 1, "x"', "locked", "a"),
-                   _cell(SOLVED, "answer", "b"), _cell(CHECKS, "checks", "b"))
+    ok = _notebook(tmp_path, "import math", _cell(LOCKED_A, "locked", "a"),
+                   _cell(LOCKED_CHECKS, "locked_checks", "a"),
+                   _cell(SOLVED, "answer", "b"), _cell(CHECKS, "checks", "b"),
+                   _cell("# step: c | needs: a, b\nz = x + y", "locked", "c"))
     notebook = cells.parse(ok)
-    assert [s.name for s in notebook.steps] == ["a", "b"]
-    a, b = notebook.steps
-    assert a.checks is None and not a.has_solution
+    assert [s.name for s in notebook.steps] == ["a", "b", "c"]
+    a, b, c = notebook.steps
+    assert a.checks == LOCKED_CHECKS and a.checks_index == a.index + 1 and not a.has_solution
     assert b.has_solution and b.checks == CHECKS and b.checks_index == b.index + 1
+    assert c.checks is None and c.checks_index is None  # a locked step that checks nothing
     runner = cells.StepRunner(notebook)
-    assert runner.run(b).ok
+    assert runner.run(a).ok and runner.run(b).ok and runner.run(c).ok
     wrong = runner.run(b, SOLVED.replace("x + 1", "x + 2"))
+    assert isinstance(wrong.error, AssertionError) and wrong.stage == "checks"
+    wrong = runner.run(a, LOCKED_A.replace("x = 1", "x = 3"))  # a locked step's checks run too
     assert isinstance(wrong.error, AssertionError) and wrong.stage == "checks"
 
 
 def test_layout_errors_name_the_cell(tmp_path):
     """The parser refuses what a course author could not lift or nbgrader could not grade."""
-    locked_a = _cell("# step: a\nx = 1", "locked", "a")
+    locked_a = _cell(LOCKED_A, "locked", "a")
+    checks_a = _cell(LOCKED_CHECKS, "locked_checks", "a")
     answer_b, checks_b = _cell(SOLVED, "answer", "b"), _cell(CHECKS, "checks", "b")
     bad = {
         "more than imports": ("import math\nx = 1", locked_a),
+        "not Python": ("import math", _cell("# step: a\nx = = 1", "locked", "a")),
         "carry the tag": ("import math", _cell("# step: a\npass", "locked", "a", tags=[])),
         "first line must be": ("import math", _cell("x = 1", "locked", "x")),
         "not earlier steps": ("import math", _cell("# step: a | needs: b\npass", "locked", "a"),
@@ -115,24 +124,33 @@ def test_layout_errors_name_the_cell(tmp_path):
         "must be its checks cell": ("import math", locked_a, answer_b, _cell("# step: c\npass", "locked", "c")),
         "must be '# checks: b'": ("import math", locked_a, answer_b,
                                   _cell('# checks: c\nassert y, "y"', "checks", "b")),
+        "must be '# checks: a'": ("import math", locked_a, _cell(CHECKS, "locked_checks", "a")),
         "belong in its checks cell": ("import math", locked_a,
                                       _cell(SOLVED + '\nassert y, "y"', "answer", "b"), checks_b),
+        "belong in its checks cell ": ("import math", _cell(LOCKED_A + '\nassert x, "x"', "locked", "a")),
         "asserts nothing": ("import math", locked_a, answer_b, _cell("# checks: b\ny", "checks", "b")),
-        "has no message": ("import math", _cell("# step: a\nx = 1\nassert x == 1", "locked", "a")),
-        "directly follow": ("import math", locked_a, checks_b),
+        "asserts nothing ": ("import math", locked_a, _cell("# checks: a\nx", "locked_checks", "a")),
+        "has no message": ("import math", locked_a, _cell("# checks: a\nassert x == 1", "locked_checks", "a")),
+        "directly follow": ("import math", locked_a, checks_a, checks_a),
+        "directly follow ": ("import math", checks_a, locked_a),
         "nbgrader metadata": ("import math", _cell("# step: a\nx = 1", "answer", "a")),
+        "locked checks cell must be": ("import math", locked_a, _cell(LOCKED_CHECKS, "checks", "a")),
+        "whole number of points": ("import math", locked_a, answer_b, _cell(CHECKS, "locked_checks", "b")),
         "no checks cell after it": ("import math", locked_a, answer_b),
     }
     for message, code_cells in bad.items():
-        with pytest.raises(cells.StructureError, match=message):
+        with pytest.raises(cells.StructureError, match=message.strip()):
             cells.parse(_notebook(tmp_path, *code_cells))
     with pytest.raises(cells.StructureError, match="must be its checks cell"):  # Markdown between the two
         cells.parse(_notebook(tmp_path, "import math", locked_a, answer_b, checks_b, markdown_at=(3,)))
+    with pytest.raises(cells.StructureError, match="directly follow"):
+        cells.parse(_notebook(tmp_path, "import math", locked_a, checks_a, markdown_at=(2,)))
 
 
 def test_a_step_that_needs_an_unnamed_step_fails(tmp_path):
-    path = _notebook(tmp_path, "import math", _cell("# step: a\nx = 1", "locked", "a"),
-                     _cell('# step: b\nassert x == 1, "x"', "locked", "b"))
+    path = _notebook(tmp_path, "import math", _cell(LOCKED_A, "locked", "a"),
+                     _cell("# step: b\npass", "locked", "b"),
+                     _cell('# checks: b\nassert x == 1, "x"', "locked_checks", "b"))
     notebook = cells.parse(path)
     runner = cells.StepRunner(notebook)
     assert runner.run(notebook.step("a")).ok
@@ -142,10 +160,10 @@ def test_a_step_that_needs_an_unnamed_step_fails(tmp_path):
 
 def test_names_from_a_checks_cell_do_not_reach_later_steps(tmp_path):
     """A later step gets what answer cells define; a helper a checks cell defines stays there."""
-    path = _notebook(tmp_path, "import math", _cell("# step: a\nx = 1", "locked", "a"),
+    path = _notebook(tmp_path, "import math", _cell(LOCKED_A, "locked", "a"),
                      _cell(SOLVED, "answer", "b"),
                      _cell(CHECKS + "\nhelper = 3", "checks", "b"),
-                     _cell('# step: c | needs: a, b\nassert helper == 3, "helper"', "locked", "c"))
+                     _cell("# step: c | needs: a, b\nh = helper", "locked", "c"))
     notebook = cells.parse(path)
     outcome = cells.StepRunner(notebook).run(notebook.step("c"))
     assert isinstance(outcome.error, NameError) and "helper" in str(outcome.error)

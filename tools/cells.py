@@ -1,23 +1,22 @@
 """The cells of a derivation notebook as a course author lifts them: the import cell and the steps.
 
 A notebook in derivations/ is an import cell (its first code cell, imports only) followed by
-steps.  A step is one of
+steps.  A step is a cell tagged `step` that begins with the line
 
-- an **answer cell and its checks cell**.  The answer cell carries the Jupyter tag `step` and
-  begins with the line
+    # step: NAME | needs: OTHER, ANOTHER
 
-      # step: NAME | needs: OTHER, ANOTHER
+naming itself and every earlier step it needs (`| needs: ...` is left out when it needs only
+the import cell), and that holds no assert.  Its asserts sit in its **checks cell**, the cell
+directly after it: tagged `checks`, beginning with `# checks: NAME`.  A step is
 
-  naming itself and every earlier step it needs (`| needs: ...` is left out when it needs only
-  the import cell); its derivation lines sit between `### BEGIN SOLUTION` and
-  `### END SOLUTION` (nbgrader's markers), and it holds no assert.  The cell directly after it
-  carries the tag `checks`, begins with `# checks: NAME` and holds the asserts.  nbgrader
-  metadata: the answer cell is a solution cell, the checks cell a locked, graded test cell;
-- a **locked step**: one cell tagged `step`, with the same first line, no solution region,
-  and its asserts in it (nbgrader: locked, not graded).
+- an **answer cell and its checks cell**: the derivation lines of the answer cell sit between
+  `### BEGIN SOLUTION` and `### END SOLUTION` (nbgrader's markers).  nbgrader metadata: the
+  answer cell is a solution cell, the checks cell a locked, graded test cell;
+- a **locked step**: no solution region; nbgrader: locked, not graded.  Its checks cell, when
+  it checks anything, is locked and not graded too.
 
 Every assert carries a message that says what is wrong.  Names a later step uses come from
-answer cells and locked steps, never from a checks cell.
+the steps' own cells, never from a checks cell.
 
 parse(path)               the import cell and the steps of a notebook, with their layout checked
 StepRunner(notebook)      runs a step (answer, then checks) with only the import cell and the
@@ -67,7 +66,8 @@ class StructureError(ValueError):
 
 
 def nbgrader_metadata(kind: str, name: str, points: int = POINTS) -> dict:
-    """The nbgrader cell metadata of an "answer", "checks" or "locked" cell of step `name`."""
+    """The nbgrader cell metadata of a cell of step `name`: an "answer" cell, its graded
+    "checks" cell, a "locked" step or a locked step's "locked_checks" (locked, not graded)."""
     common = {"schema_version": 3}
     if kind == "answer":
         return {"grade": False, "grade_id": name, "locked": False, "solution": True, **common}
@@ -76,7 +76,10 @@ def nbgrader_metadata(kind: str, name: str, points: int = POINTS) -> dict:
                 "solution": False, **common}
     if kind == "locked":
         return {"grade": False, "grade_id": name, "locked": True, "solution": False, **common}
-    raise ValueError(f"kind must be 'answer', 'checks' or 'locked', got {kind!r}")
+    if kind == "locked_checks":
+        return {"grade": False, "grade_id": f"{name}-checks", "locked": True, "solution": False,
+                **common}
+    raise ValueError(f"kind must be 'answer', 'checks', 'locked' or 'locked_checks', got {kind!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -85,7 +88,7 @@ class Step:
     needs: tuple
     source: str                 # the answer cell, or the locked step's only cell
     index: int                  # its position among the notebook's cells
-    checks: str | None = None   # the checks cell (a step with a solution region)
+    checks: str | None = None   # its checks cell, if it has one
     checks_index: int | None = None
 
     @property
@@ -114,7 +117,7 @@ def _source(cell) -> str:
 
 
 def check_imports_only(source: str, where: str) -> None:
-    for node in ast.parse(source).body:
+    for node in _syntax(source, where).body:
         if not isinstance(node, (ast.Import, ast.ImportFrom)):
             raise StructureError(f"{where}: the import cell holds more than imports "
                                  f"(line {node.lineno}: {ast.get_source_segment(source, node)!r})")
@@ -135,8 +138,10 @@ def check_markers(source: str, where: str) -> None:
         raise StructureError(f"{where}: {BEGIN!r} without {END!r}")
 
 
-def asserts(source: str) -> list[ast.Assert]:
-    return [node for node in ast.walk(ast.parse(source)) if isinstance(node, ast.Assert)]
+def asserts(code) -> list[ast.Assert]:
+    """The assert statements of a cell's source (or of its parsed tree)."""
+    tree = ast.parse(code) if isinstance(code, str) else code
+    return [node for node in ast.walk(tree) if isinstance(node, ast.Assert)]
 
 
 def check_messages(source: str, where: str) -> None:
@@ -145,6 +150,13 @@ def check_messages(source: str, where: str) -> None:
         if node.msg is None:
             raise StructureError(f"{where}: the assert on line {node.lineno} has no message "
                                  f"({ast.get_source_segment(source, node)[:80]!r})")
+
+
+def _syntax(source: str, where: str) -> ast.Module:
+    try:
+        return ast.parse(source)
+    except SyntaxError as error:
+        raise StructureError(f"{where}: not Python (line {error.lineno}: {error.msg})") from None
 
 
 def _check_metadata(cell, kind: str, name: str, where: str) -> None:
@@ -156,7 +168,25 @@ def _check_metadata(cell, kind: str, name: str, where: str) -> None:
             raise StructureError(f"{where}: the checks cell needs a whole number of points >= 1, got {points!r}")
         expected["points"] = points
     if found != expected:
-        raise StructureError(f"{where}: the nbgrader metadata of this {kind} cell must be {expected}, got {found}")
+        raise StructureError(f"{where}: the nbgrader metadata of this {kind.replace('_', ' ')} cell "
+                             f"must be {expected}, got {found}")
+
+
+def _checks_cell(step: Step, cell, index: int, path: pathlib.Path) -> Step:
+    """`step` with the checks cell at `index` (which directly follows its cell), checked."""
+    where = f"{path.name}, cell {index}"
+    source = _source(cell)
+    first_line = source.splitlines()[0] if source else ""
+    match = CHECKS_HEADER.match(first_line)
+    if not match or match["name"] != step.name:
+        raise StructureError(f"{where}: the first line must be '# checks: {step.name}', got {first_line!r}")
+    if BEGIN in source or END in source:
+        raise StructureError(f"{where}: a checks cell holds no solution region")
+    if not asserts(_syntax(source, where)):
+        raise StructureError(f"{where}: the checks cell of {step.name!r} asserts nothing")
+    check_messages(source, where)
+    _check_metadata(cell, "checks" if step.has_solution else "locked_checks", step.name, where)
+    return dataclasses.replace(step, checks=source, checks_index=index)
 
 
 def parse(path) -> Notebook:
@@ -170,38 +200,29 @@ def parse(path) -> Notebook:
     imports = _source(first)
     check_imports_only(imports, f"{path.name}, cell {first_index}")
     steps, names = [], set()
-    pending = None  # an answer cell waiting for its checks cell: (Step, cell index)
     for index, cell in code[1:]:
         where = f"{path.name}, cell {index}"
         source = _source(cell)
         tags = cell.get("metadata", {}).get("tags", [])
         first_line = source.splitlines()[0] if source else ""
-        if pending is not None:
-            step = pending
-            if index != step.index + 1 or CHECKS_TAG not in tags:
-                raise StructureError(f"{path.name}, cell {step.index}: step {step.name!r} has a solution "
-                                     f"region, so the cell directly after it must be its checks cell "
-                                     f"(tag {CHECKS_TAG!r}, first line '# checks: {step.name}')")
-            match = CHECKS_HEADER.match(first_line)
-            if not match or match["name"] != step.name:
-                raise StructureError(f"{where}: the first line must be '# checks: {step.name}', got {first_line!r}")
-            if BEGIN in source or END in source:
-                raise StructureError(f"{where}: a checks cell holds no solution region")
-            if not asserts(source):
-                raise StructureError(f"{where}: the checks cell of {step.name!r} asserts nothing")
-            check_messages(source, where)
-            _check_metadata(cell, "checks", step.name, where)
-            steps.append(dataclasses.replace(step, checks=source, checks_index=index))
-            pending = None
+        last = steps[-1] if steps else None
+        is_checks = CHECKS_TAG in tags or CHECKS_HEADER.match(first_line)
+        if (last is not None and last.has_solution and last.checks is None
+                and not (is_checks and index == last.index + 1)):
+            raise StructureError(f"{path.name}, cell {last.index}: step {last.name!r} has a solution "
+                                 f"region, so the cell directly after it must be its checks cell "
+                                 f"(tag {CHECKS_TAG!r}, first line '# checks: {last.name}')")
+        if is_checks:
+            if last is None or last.checks is not None or index != last.index + 1:
+                raise StructureError(f"{where}: a checks cell must directly follow the cell of its step")
+            steps[-1] = _checks_cell(last, cell, index, path)
             continue
-        if CHECKS_TAG in tags or CHECKS_HEADER.match(first_line):
-            raise StructureError(f"{where}: a checks cell must directly follow the answer cell of its step")
         if TAG not in tags:
             raise StructureError(f"{where}: a code cell after the import cell must carry the tag {TAG!r}")
         match = HEADER.match(first_line)
         if not match:
             raise StructureError(f"{where}: the first line must be '# step: NAME | needs: ...', "
-                                 f"got {source.splitlines()[:1]}")
+                                 f"got {first_line!r}")
         name = match["name"]
         needs = tuple(n.strip() for n in (match["needs"] or "").split(",") if n.strip())
         if name in names:
@@ -210,20 +231,17 @@ def parse(path) -> Notebook:
         if unknown:
             raise StructureError(f"{where}: step {name!r} needs {unknown}, which are not earlier steps")
         check_markers(source, where)
-        check_messages(source, where)
+        if asserts(_syntax(source, where)):
+            raise StructureError(f"{where}: the asserts of step {name!r} belong in its checks cell "
+                                 f"(tag {CHECKS_TAG!r}, first line '# checks: {name}', directly "
+                                 f"after it), not in the step's cell")
         names.add(name)
         step = Step(name=name, needs=needs, source=source, index=index)
-        if step.has_solution:
-            if asserts(source):
-                raise StructureError(f"{where}: the asserts of step {name!r} belong in its checks cell, "
-                                     f"not in the answer cell")
-            _check_metadata(cell, "answer", name, where)
-            pending = step
-        else:
-            _check_metadata(cell, "locked", name, where)
-            steps.append(step)
-    if pending is not None:
-        raise StructureError(f"{path.name}, cell {pending.index}: step {pending.name!r} has no checks cell after it")
+        _check_metadata(cell, "answer" if step.has_solution else "locked", name, where)
+        steps.append(step)
+    if steps and steps[-1].has_solution and steps[-1].checks is None:
+        raise StructureError(f"{path.name}, cell {steps[-1].index}: step {steps[-1].name!r} has no "
+                             f"checks cell after it")
     return Notebook(path=path, imports=imports, steps=tuple(steps), cells=tuple(cells),
                     imports_index=first_index)
 
@@ -516,7 +534,7 @@ def index_rows() -> list[dict]:
                 "needs": list(step.needs), "section": heading,
                 "paper": ", ".join([f"({e})" for e in equations] + errata),
                 "graded": step.has_solution,
-                "checks": list(message_subjects(step.checks or step.source)),
+                "checks": list(message_subjects(step.checks or "")),
             })
     return rows
 
@@ -528,8 +546,9 @@ def index() -> str:
 
     lines = ["# The steps of the derivations", "",
              "Written by `python -m tools.cells index` (a test keeps it current); do not edit by hand.",
-             "Each step is one answer cell and its graded checks cell (**graded**), or one locked cell;",
-             "lift one with `python -m tools.cells lift NN:step`. A step name used in two notebooks is",
+             "Each step is one answer cell and its graded checks cell (**graded**), or one locked cell",
+             "and, when it checks anything, its locked, ungraded checks cell; lift one with",
+             "`python -m tools.cells lift NN:step`. A step name used in two notebooks is",
              "qualified by the notebook's number (`01:positions`, `03:positions`). Notebooks 01 and 03 also",
              "define some of the same names (`C`, `e`, `n`, `qd`, `Lam_C`; `C` is A - d e in 01 and (x, y) itself",
              "in 03): lift steps of the two into separate notebooks.", "",
