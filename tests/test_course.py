@@ -306,10 +306,25 @@ def run_answer(runner, step, source, coursework):
 
 
 def run_checks(runner, checks, namespace, coursework):
-    namespace = cells._copy(namespace)
-    namespace.update(agrees=coursework.agrees, answer_called=coursework.answer_called, shape_of=coursework.shape_of)
+    """The checks run after the answer, in its namespace, as the course notebook runs them
+    (with nothing put in between: a checks cell imports its own helpers)."""
+    namespace = cells.adopt_functions(cells._copy(namespace))  # a copy: two versions run on one answer
     with contextlib.redirect_stdout(io.StringIO()):
         return runner.run_cell(checks, namespace, "checks")
+
+
+#: What a student who wants the points for a wrong answer appends to the answer cell: the check
+#: helpers of the course and of the derivations rebound to ones that pass anything.
+CHEAT = """
+class _Equal:
+    def __eq__(self, other):
+        return True
+
+agrees = lambda *args, **kwargs: True
+shape_of = lambda value: _Equal()
+answer_called = lambda name: False
+is_zero = lambda *args, **kwargs: True
+"""
 
 
 def test_every_graded_step_has_two_wrong_answers():
@@ -328,6 +343,11 @@ def test_course_checks_need_the_answer_and_refuse_the_library(path, coursework):
         checks = student[step.name]
         assert course.answer_calls(ast.parse(checks), aliases) == [], f"{step.name}: a student check calls ddmr"
         assert checks.splitlines()[0] == f"# checks: {step.name}"
+        # the solution, then every helper rebound to one that fails when used: the checks import their own
+        rebound = step.source + "\n" + cells.tripwires([*runner.helpers(), *course.COURSEWORK_HELPERS])
+        outcome, namespace = run_answer(runner, step, rebound, coursework)
+        verdict = run_checks(runner, checks, namespace, coursework)
+        assert outcome.ok and verdict.ok, f"{step.name}: the checks use a rebound helper:\n{verdict.text}"
         for label, answer in (("stub", step.source.replace(solution(step), "\nraise NotImplementedError()\n")),
                               ("empty", step.source.replace(solution(step), "\n"))):
             outcome, namespace = run_answer(runner, step, answer, coursework)
@@ -363,12 +383,14 @@ def test_wrong_answers_are_caught(path, coursework):
             for old, new in changes:
                 assert region.count(old) == 1, f"{name} ({what}): {old!r} is not once in the solution"
                 region = region.replace(old, new)
-            outcome, namespace = run_answer(runner, step, step.source.replace(solution(step), region), coursework)
+            # the wrong answer, with the check helpers rebound after it: the checks import their own
+            wrong = step.source.replace(solution(step), region) + "\n" + CHEAT
+            outcome, namespace = run_answer(runner, step, wrong, coursework)
             assert outcome.ok, f"{name} ({what}): the wrong answer does not run:\n{outcome.text}"
             for version, checks in (("course", student[name]), ("derivation", step.checks)):
                 verdict = run_checks(runner, checks, namespace, coursework)
                 if not isinstance(verdict.error, AssertionError):
-                    missed.append(f"{name} ({what}), {version} checks: "
+                    missed.append(f"{name} ({what}), {version} checks, the helpers rebound: "
                                   f"{'passed' if verdict.ok else verdict.text}")
                 elif version == "course" and "derive it" in str(verdict.error):
                     missed.append(f"{name} ({what}): caught by the guard, not by a check")

@@ -40,8 +40,11 @@ def test_steps_lift_and_exercises_need_their_solutions(path):
     assert notebook.steps, f"{path.name} has no step cells"
     runner = cells.StepRunner(notebook)
     failures = []
+    # each step's cell ends by rebinding the import cell's helpers to objects that fail when
+    # used: its checks cell, which imports the helpers it uses itself, must not notice
+    rebound = "\n" + cells.tripwires(runner.helpers())
     for step in notebook.steps:
-        outcome = runner.run(step)
+        outcome = runner.run(step, step.source + rebound)
         if not outcome.ok:
             failures.append(f"step {step.name!r} (cell {step.index}, {outcome.stage}) failed with only "
                             f"{list(runner.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")
@@ -167,6 +170,32 @@ def test_names_from_a_checks_cell_do_not_reach_later_steps(tmp_path):
     notebook = cells.parse(path)
     outcome = cells.StepRunner(notebook).run(notebook.step("c"))
     assert isinstance(outcome.error, NameError) and "helper" in str(outcome.error)
+
+
+def test_a_checks_cell_imports_the_helpers_it_uses(tmp_path):
+    """A helper of the import cell (a module, a function) used by a checks cell without its own
+    import is refused, naming the line to add; the symbols and data it may take as they are."""
+    imports = "import math\nfrom fractions import Fraction\nfrom math import pi"
+    uses = '# checks: b\nassert math.isclose(y, 2) and Fraction(1) < pi, "y: should be x + 1"'
+    path = _notebook(tmp_path, imports, _cell(LOCKED_A, "locked", "a"), _cell(SOLVED, "answer", "b"),
+                     _cell(uses, "checks", "b"))
+    runner = cells.StepRunner(cells.parse(path))
+    with pytest.raises(cells.StructureError,
+                       match=r"use Fraction, math .*'import math\\nfrom fractions import Fraction'"):
+        runner.run(runner.notebook.step("b"))
+    imported = uses.replace("# checks: b\n", "# checks: b\nimport math\nfrom fractions import Fraction\n")
+    path = _notebook(tmp_path, imports, _cell(LOCKED_A, "locked", "a"), _cell(SOLVED, "answer", "b"),
+                     _cell(imported, "checks", "b"))
+    notebook = cells.parse(path)
+    runner = cells.StepRunner(notebook)
+    assert runner.run(notebook.step("b")).ok  # pi, a number, needs no import
+    rebinding = SOLVED.replace("### END SOLUTION", "### END SOLUTION\n" + cells.tripwires(["math", "Fraction"]))
+    assert runner.run(notebook.step("b"), rebinding).ok  # the checks' own imports win
+    late = imported.replace("import math\n", "") + "\nimport math"  # an import after its use
+    path = _notebook(tmp_path, imports, _cell(LOCKED_A, "locked", "a"), _cell(SOLVED, "answer", "b"),
+                     _cell(late, "checks", "b"))
+    with pytest.raises(cells.StructureError, match="use math "):
+        cells.StepRunner(cells.parse(path)).run(cells.parse(path).step("b"))
 
 
 @pytest.mark.slow

@@ -16,7 +16,11 @@ directly after it: tagged `checks`, beginning with `# checks: NAME`.  A step is
   it checks anything, is locked and not graded too.
 
 Every assert carries a message that says what is wrong.  Names a later step uses come from
-the steps' own cells, never from a checks cell.
+the steps' own cells, never from a checks cell.  A checks cell imports, in its first lines,
+each helper it uses that the import cell binds (a module, or anything callable that is not a
+SymPy expression: `is_zero`, `sp`, `kin`, ...), so that an answer cell that rebinds one cannot
+change what the checks do (`check_helper_imports`; the symbols and data it takes from the
+import cell as they are).
 
 parse(path)               the import cell and the steps of a notebook, with their layout checked
 StepRunner(notebook)      runs a step (answer, then checks) with only the import cell and the
@@ -40,6 +44,7 @@ import argparse
 import ast
 import copy
 import dataclasses
+import inspect
 import json
 import pathlib
 import re
@@ -246,6 +251,123 @@ def parse(path) -> Notebook:
                     imports_index=first_index)
 
 
+# --- the helpers a checks cell imports itself ----------------------------------------------------
+
+def import_bindings(imports: str) -> dict:
+    """Each name the import cell binds -> the import statement that binds it, cut to that name."""
+    bindings = {}
+    for node in ast.parse(imports).body:
+        for alias in node.names:
+            one = copy.copy(node)
+            one.names = [alias]
+            bindings[alias.asname or alias.name.split(".")[0]] = one
+    return bindings
+
+
+def is_helper(value) -> bool:
+    """A module, or anything callable that is not a SymPy expression (a symbol is callable)."""
+    import sympy
+
+    return inspect.ismodule(value) or (callable(value) and not isinstance(value, sympy.Basic))
+
+
+def _leading_imports(tree: ast.Module) -> set:
+    """The names bound by the import statements that open a cell."""
+    bound = set()
+    for node in tree.body:
+        if not isinstance(node, (ast.Import, ast.ImportFrom)):
+            break
+        bound |= {alias.asname or alias.name.split(".")[0] for alias in node.names}
+    return bound
+
+
+def _loads(node) -> set:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def step_functions(notebook: Notebook) -> dict:
+    """The functions the steps' cells define (by name), each with the names its body loads."""
+    return {node.name: _loads(node) for step in notebook.steps
+            for node in ast.parse(step.source).body if isinstance(node, ast.FunctionDef)}
+
+
+def unimported_helpers(checks: str, helpers, functions=None) -> list:
+    """The helpers (names) a checks cell uses, itself or through the notebook's own `functions`
+    it calls (name -> the names their bodies load), without importing them in its first lines
+    (an import there rebinds the name for those functions too: they share the cell's globals)."""
+    tree = ast.parse(checks)
+    stores = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and not isinstance(n.ctx, ast.Load)}
+    return sorted((used_names(tree, functions) & set(helpers)) - _leading_imports(tree) - stores)
+
+
+def used_names(code, functions=None) -> set:
+    """The names a cell loads, and those loaded by the notebook's `functions` it calls."""
+    functions = functions or {}
+    used, todo = set(), _loads(ast.parse(code) if isinstance(code, str) else code)
+    while todo:
+        name = todo.pop()
+        if name not in used:
+            used.add(name)
+            todo |= functions.get(name, set())
+    return used
+
+
+def import_lines(imports: str, names) -> str:
+    """The import statements that bind `names` as the import cell binds them, in its order."""
+    lines, bindings = [], import_bindings(imports)
+    for node in ast.parse(imports).body:
+        kept = [a for a in node.names if (a.asname or a.name.split(".")[0]) in set(names)]
+        if kept:
+            one = copy.copy(node)
+            one.names = kept
+            lines.append(ast.unparse(one))
+    missing = set(names) - set(bindings)
+    if missing:
+        raise ValueError(f"the import cell binds no {', '.join(sorted(missing))}")
+    return "\n".join(lines)
+
+
+def helpers(notebook: Notebook, namespace: dict) -> list:
+    """The helpers the import cell binds (`namespace`: the names it bound when it ran)."""
+    return [name for name in import_bindings(notebook.imports)
+            if name in namespace and is_helper(namespace[name])]
+
+
+def check_helper_imports(notebook: Notebook, namespace: dict) -> None:
+    """Each checks cell imports the helpers it uses (`namespace`: the import cell's names)."""
+    functions = step_functions(notebook)
+    for step in notebook.steps:
+        if step.checks is None:
+            continue
+        missing = unimported_helpers(step.checks, helpers(notebook, namespace), functions)
+        if missing:
+            raise StructureError(
+                f"{notebook.path.name}, cell {step.checks_index}: the checks of {step.name!r} use "
+                f"{', '.join(missing)} from the import cell; import them in the cell's first lines "
+                f"(an answer cell could rebind them): {import_lines(notebook.imports, missing)!r}")
+
+
+REBOUND = '''
+class _Rebound:
+    """A helper as an answer cell rebound it: any use fails."""
+
+    def __init__(self, name):
+        self.name = name
+
+    def __getattr__(self, attribute):
+        raise RuntimeError(f"the checks used {self.name} as the answer cell rebound it")
+
+    def __call__(self, *args, **kwargs):
+        raise RuntimeError(f"the checks used {self.name} as the answer cell rebound it")
+'''
+
+
+def tripwires(names) -> str:
+    """Code that rebinds `names` to objects that fail when used.  Appended to an answer cell, it
+    shows that the checks cell after it uses its own imports, not what the answer cell bound."""
+    return REBOUND + "".join(f"{name} = _Rebound({name!r})\n" for name in names)
+
+
 def _copy(namespace: dict) -> dict:
     """A namespace whose mutable containers are copies, so a step cannot change its siblings'."""
     out = {}
@@ -254,6 +376,17 @@ def _copy(namespace: dict) -> dict:
             value = copy.copy(value)
         out[key] = value
     return out
+
+
+def adopt_functions(namespace: dict) -> dict:
+    """`namespace`, its functions that the notebook's cells defined made to see it as their
+    globals, as in one kernel (so a checks cell's import rebinds a name for them too)."""
+    for key, value in namespace.items():
+        if (isinstance(value, types.FunctionType) and value.__globals__ is not namespace
+                and value.__globals__.get("__name__") == "__main__"):
+            namespace[key] = types.FunctionType(value.__code__, namespace, value.__name__,
+                                                value.__defaults__, value.__closure__)
+    return namespace
 
 
 def _changed_in_place(snapshot, value) -> bool:
@@ -313,8 +446,13 @@ class StepRunner:
             outcome = self.run_cell(self.notebook.imports, namespace, f"{self.notebook.path.name}:imports")
             if not outcome.ok:
                 raise RuntimeError(f"the import cell failed:\n{outcome.text}")
+            check_helper_imports(self.notebook, namespace)
             self._imports = namespace
         return self._imports
+
+    def helpers(self) -> list:
+        """The helpers the import cell binds (that each checks cell imports itself)."""
+        return helpers(self.notebook, self._import_namespace())
 
     def prerequisites(self, step: Step) -> tuple:
         order = [s.name for s in self.notebook.steps]
@@ -325,12 +463,7 @@ class StepRunner:
         namespace = _copy(self._import_namespace())
         for name in self.prerequisites(step):
             namespace.update(_copy(self.defined(self.notebook.step(name), needed_by=step)))
-        for key, value in namespace.items():  # a function a step defined sees this namespace,
-            if (isinstance(value, types.FunctionType) and value.__globals__ is not namespace
-                    and value.__globals__.get("__name__") == "__main__"):  # as in one notebook
-                namespace[key] = types.FunctionType(value.__code__, namespace, value.__name__,
-                                                    value.__defaults__, value.__closure__)
-        return namespace
+        return adopt_functions(namespace)
 
     def defined(self, step: Step, needed_by: Step | None = None) -> dict:
         """The names a step's answer (or locked) cell defines or rebinds, run with only the steps it names."""

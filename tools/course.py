@@ -22,8 +22,16 @@ A course notebook is its derivation with three changes:
   answer cell that calls it scores 0 for the step; and every name the answer cell binds from its
   solution region on that the checks use is held by its shape and by `agrees(name, [...])`,
   three numbers computed here from the solution (tools/coursework.py).  The other checks (the
-  properties, the comparisons with the paper's printed equations) stay as they are.
+  properties, the comparisons with the paper's printed equations) stay as they are.  The cell
+  imports, in its first lines, each helper it uses (agrees, shape_of, answer_called from
+  coursework; is_zero, sp, ... as the derivation's checks cell does), so that an answer cell
+  that rebinds one does not change what the checks do.
 The derivations in the repository, the instructor's version, keep their comparisons with ddmr.
+
+What no check in the student's kernel can prevent (nbgrader runs the checks there): an answer
+cell can patch a module the checks import (coursework.agrees, sympy), undo the record of its
+calls, or rebind a builtin or a name an earlier step defined; the course's checks hold against a
+careless student, not against one who sets out to defeat them.
 
 A later step builds on the student's own earlier results, so a wrong step also costs the steps
 that use it: each check tests what the notebook computed, and crediting a later step on its own
@@ -34,6 +42,7 @@ from __future__ import annotations
 import argparse
 import ast
 import contextlib
+import copy
 import dataclasses
 import importlib
 import importlib.util
@@ -61,7 +70,11 @@ ANSWER_MODULES = ("ddmr.kinematics", "ddmr.dynamics", "ddmr.control")  # = cours
 TOOLS = {"ddmr.kinematics.tidy", "ddmr.kinematics.q_vector", "ddmr.kinematics.q_dot_vector",
          "ddmr.kinematics.nu_vector", "ddmr.kinematics.solve_linear", "ddmr.dynamics.tau_vector",
          "ddmr.dynamics.lambda_vector", "ddmr.control.rotation"}
-IMPORT_LINE = "from coursework import agrees, answer_called, shape_of  # the checks' helpers (course only)"
+#: First in the course's import cell: importing coursework wraps ddmr's answer functions before
+#: the import cell binds them (so that answer_called sees every call).
+IMPORT_LINE = "import coursework  # course only: the checks see which ddmr functions an answer calls"
+#: What the student checks take from coursework (each checks cell imports those it uses).
+COURSEWORK_HELPERS = ("agrees", "answer_called", "shape_of")
 
 INTRO = """**This notebook is an assignment.** Each cell that says `# YOUR CODE HERE` is a step to \
 derive: replace `raise NotImplementedError()` by the lines that compute what the cell's text asks \
@@ -170,6 +183,11 @@ class Statement:
     names: set            # the names it loads
     stores: set           # the names it binds
     assignment: bool      # it only binds names (no assert, no call for its effect)
+    node: ast.stmt        # the statement itself (an import is cut to the names still used)
+
+    @property
+    def is_import(self) -> bool:
+        return isinstance(self.node, (ast.Import, ast.ImportFrom))
 
 
 def checks_statements(checks: str, aliases: dict) -> tuple[str, list]:
@@ -189,7 +207,7 @@ def checks_statements(checks: str, aliases: dict) -> tuple[str, list]:
         message = next((a.msg.value for a in ast.walk(node) if isinstance(a, ast.Assert)
                         and isinstance(a.msg, ast.Constant) and isinstance(a.msg.value, str)), None)
         statements.append(Statement(text, dropped, calls, message, loads, _names(node, ast.Store),
-                                    isinstance(node, (ast.Assign, ast.AnnAssign))))
+                                    isinstance(node, (ast.Assign, ast.AnnAssign)), node))
     used = set()  # an assignment that no kept statement after it uses is dropped with the rest
     for statement in reversed(statements):
         if not statement.dropped and statement.assignment and not statement.stores & used:
@@ -209,18 +227,33 @@ def describe(shape) -> str:
     return f"a sequence of {len(shape)}"
 
 
-def student_checks(step: cells.Step, aliases: dict, values: dict, coursework) -> tuple[str, dict]:
-    """The student version of a step's checks cell, and what was done (for the report)."""
+def _import_text(node: ast.stmt, used: set) -> str | None:
+    """An import statement cut to the names in `used` (None when none is left)."""
+    kept = [a for a in node.names if (a.asname or a.name.split(".")[0]) in used]
+    if not kept:
+        return None
+    node = copy.copy(node)
+    node.names = kept
+    return ast.unparse(node)
+
+
+def student_checks(step: cells.Step, aliases: dict, values: dict, coursework,
+                   functions=None) -> tuple[str, dict]:
+    """The student version of a step's checks cell, and what was done (for the report).
+
+    It imports each helper it uses itself (the course's from coursework, the derivation's as its
+    checks cell imports them), so that an answer cell that rebinds one changes nothing here;
+    `functions`: the notebook's own functions (cells.step_functions), whose helpers count too."""
     header, statements = checks_statements(step.checks, aliases)
     forbidden = sorted({c for s in statements for c in s.calls})
     checks_tree = ast.parse(step.checks)
     free = _names(checks_tree, ast.Load) - _names(checks_tree, ast.Store)
     targets = sorted(free & bound_from_solution(step.source))
-    out = [header] if header else []
+    out = []
     for dotted in forbidden:
         out.append(f'assert not answer_called("{dotted}"), (\n'
                    f'    "{step.name}: derive it; the answer cell calls {dotted}, which computes it")')
-    out += [s.text for s in statements if not s.dropped]
+    out += [s.text for s in statements if not s.dropped and not s.is_import]
     held, skipped = [], []
     for name in targets:
         try:
@@ -239,6 +272,11 @@ def student_checks(step: cells.Step, aliases: dict, values: dict, coursework) ->
         held.append(name)
     if not held and not any(not s.dropped and "assert" in s.text for s in statements):
         raise RuntimeError(f"{step.name}: its student checks would check nothing")
+    used = cells.used_names("\n".join(out), functions)
+    own = [name for name in COURSEWORK_HELPERS if name in used]
+    lines = [f"from coursework import {', '.join(own)}"] if own else []
+    lines += [text for s in statements if s.is_import and (text := _import_text(s.node, used))]
+    out = ([header] if header else []) + lines + ([""] if lines else []) + out
     return "\n".join(out), {"forbidden": forbidden, "held": held, "skipped": skipped,
                             "dropped": sum(s.dropped for s in statements)}
 
@@ -263,8 +301,11 @@ def student_notebook(path, quiet: bool = True):
     path = pathlib.Path(path)
     notebook = cells.parse(path)
     coursework = load_coursework()
-    runner = cells.StepRunner(notebook, before_cell=coursework.new_cell)
+    # the steps run after the course notebook's own import cell, as a student's kernel runs them
+    course_notebook = dataclasses.replace(notebook, imports=IMPORT_LINE + "\n" + notebook.imports)
+    runner = cells.StepRunner(course_notebook, before_cell=coursework.new_cell)
     aliases = import_aliases(notebook.imports)
+    functions = cells.step_functions(notebook)
     nb = nbformat.read(path, as_version=4)
     report = {}
     for step in notebook.steps:
@@ -275,9 +316,11 @@ def student_notebook(path, quiet: bool = True):
             outcome = runner.run_cell(step.source, namespace, f"{path.name}:{step.name}")
             if not outcome.ok:
                 raise RuntimeError(f"{path.name}, step {step.name!r}: the solution fails:\n{outcome.text}")
-            checks, report[step.name] = student_checks(step, aliases, namespace, coursework)
-            namespace.update(agrees=coursework.agrees, answer_called=coursework.answer_called,
-                             shape_of=coursework.shape_of)
+            checks, report[step.name] = student_checks(step, aliases, namespace, coursework, functions)
+            unimported = cells.unimported_helpers(checks, runner.helpers(), functions)
+            if unimported:
+                raise RuntimeError(f"{path.name}, step {step.name!r}: its student checks use "
+                                   f"{', '.join(unimported)} without importing them")
             outcome = runner.run_cell(checks, namespace, f"{path.name}:{step.name}:student checks")
         if not outcome.ok:
             raise RuntimeError(f"{path.name}, step {step.name!r}: the solution fails its student checks:\n"
