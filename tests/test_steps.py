@@ -246,3 +246,45 @@ def test_a_lifted_step_runs(tmp_path):
     assert sum(c.cell_type == "code" for c in nb.cells) == 1 + 2 * 4 + 1  # imports, 4 steps with checks, notation
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
     assert not [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
+
+
+def _checkout(tmp_path, remote):
+    """A folder like a checkout: a CITATION.cff without repository-code, a git remote origin."""
+    import subprocess
+
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    (tmp_path / "CITATION.cff").write_text('cff-version: 1.2.0\ntitle: "ddmr"\n')
+    subprocess.run(["git", "-C", str(tmp_path), "remote", "add", "origin", remote], check=True)
+    return tmp_path
+
+
+def test_a_lifted_notebook_carries_no_credentials(tmp_path, monkeypatch):
+    """A remote (or a --url) with a user and a token gives links without them."""
+    checkout = _checkout(tmp_path / "checkout", "https://someone:SECRET-TOKEN@example.org/team/ddmr.git")
+    monkeypatch.setattr(cells, "ROOT", checkout)
+    assert cells.repository_url() == "https://example.org/team/ddmr"
+    out = tmp_path / "lifted.ipynb"
+    assert cells.main(["lift", "01:wheel_rows", "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "SECRET-TOKEN" not in text and "someone" not in text
+    assert "](https://example.org/team/ddmr/blob/main/paper_errata.md#e7)" in text
+    assert cells.main(["lift", "01:wheel_rows", "--out", str(out), "--url",
+                       "https://someone:SECRET-TOKEN@example.org:8443/team/ddmr/"]) == 0
+    text = out.read_text()
+    assert "SECRET-TOKEN" not in text and "someone" not in text
+    assert "](https://example.org:8443/team/ddmr/blob/main/paper_errata.md#e7)" in text
+
+
+def test_public_addresses():
+    cases = {
+        "https://someone:TOKEN@example.org/team/ddmr.git": "https://example.org/team/ddmr",
+        "https://TOKEN@Example.org/team/ddmr/": "https://example.org/team/ddmr",
+        "git@example.org:team/ddmr.git": "https://example.org/team/ddmr",
+        "ssh://git@example.org:2222/team/ddmr.git": "https://example.org/team/ddmr",
+        "http://example.org:8080/team/ddmr?x=1#y": "http://example.org:8080/team/ddmr",
+    }
+    for given, public in cases.items():
+        assert cells.public_address(given) == public, given
+    for bad in ("", "/a/local/folder", "file:///a/folder", "https://", "https://example.org:99999/x"):
+        with pytest.raises(ValueError, match="not a public address"):
+            cells.public_address(bad)

@@ -51,6 +51,7 @@ import re
 import sys
 import traceback
 import types
+import urllib.parse
 
 from ddmr.files import atomic_path
 
@@ -503,20 +504,48 @@ class StepRunner:
 
 # --- lifting a step, with its explanation -------------------------------------------------------
 
+def public_address(url: str) -> str:
+    """`url` as a public web address: an ssh remote (git@host:owner/name, ssh://...) made https,
+    the user and password (a token) dropped, and the query, a trailing .git and / with them."""
+    url = url.strip()
+    scp = re.fullmatch(r"(?:[^@/:]+@)?([A-Za-z0-9.-]+):(?!//)([^:]+)", url)  # git@host:owner/name
+    if scp:
+        url = f"ssh://{scp[1]}/{scp[2]}"
+    parts = urllib.parse.urlsplit(url)
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError:  # a port that is not a number, or out of range
+        host = None
+    if parts.scheme in ("ssh", "git+ssh"):
+        scheme, port = "https", None  # the ssh port is not the web server's
+    else:
+        scheme = parts.scheme
+    if scheme not in ("https", "http") or not host:
+        raise ValueError(f"{url!r} is not a public address (https://host/owner/name)")
+    netloc = (f"[{host}]" if ":" in host else host) + (f":{port}" if port else "")
+    return urllib.parse.urlunsplit((scheme, netloc, parts.path.removesuffix("/").removesuffix(".git")
+                                    .rstrip("/"), "", ""))
+
+
 def repository_url() -> str:
     """The repository's public address: CITATION.cff's repository-code, else the checkout's git
-    remote `origin` (as an https address); pass `--url` to `lift` where there is neither."""
-    text = (ROOT / "CITATION.cff").read_text()
+    remote `origin` (as an https address), either without a user or password; pass `--url` to
+    `lift` where there is neither."""
+    citation = ROOT / "CITATION.cff"
+    text = citation.read_text() if citation.is_file() else ""
     match = re.search(r"^repository-code:\s*\"?([^\"\s]+)\"?\s*$", text, re.MULTILINE)
     if match:
-        return match[1].rstrip("/")
+        return public_address(match[1])
     import subprocess
 
     remote = subprocess.run(["git", "-C", str(ROOT), "remote", "get-url", "origin"],
                             capture_output=True, text=True).stdout.strip()
-    remote = re.sub(r"^git@([^:]+):", r"https://\1/", remote).removesuffix(".git")
-    if remote.startswith("https://"):
-        return remote.rstrip("/")
+    try:
+        address = public_address(remote)
+    except ValueError:
+        address = ""
+    if address.startswith("https://"):
+        return address
     raise RuntimeError("the repository has no public address (no repository-code in CITATION.cff, "
                        "no https or ssh git remote 'origin'): pass --url https://... to lift, so "
                        "that the lifted notebook's links to the errata and figures work")
@@ -528,13 +557,15 @@ LINK = re.compile(r"(!?)\[([^\]]*)\]\((?!https?:|#|mailto:)([^)\s]+)\)")
 def absolute_links(markdown: str, notebook_dir: str = "derivations", url: str | None = None) -> str:
     """Markdown with every relative link (the errata's ../paper_errata.md#eN, a figure, another
     notebook) made absolute to the repository: /blob/main/ for a page, /raw/main/ for an image."""
-    url = url or repository_url()
+    url = public_address(url) if url else repository_url()
 
     def absolute(match):
         bang, text, target = match.groups()
         path = (pathlib.PurePosixPath(notebook_dir) / target).as_posix()
         parts = []
         for part in path.split("/"):  # resolve ../ without touching the file system
+            if part == ".." and not parts:
+                raise ValueError(f"the link {target!r} leads out of the repository")
             if part == "..":
                 parts.pop()
             elif part != ".":
@@ -566,9 +597,12 @@ def lift(notebook: Notebook, name: str, url: str | None = None) -> dict:
     each with the Markdown that explains it and its checks cell; links made absolute."""
     import nbformat
 
-    url = url or repository_url()
+    url = public_address(url) if url else repository_url()
     step = notebook.step(name)
-    rel = notebook.path.relative_to(ROOT).as_posix() if notebook.path.is_relative_to(ROOT) else notebook.path.name
+    path = notebook.path.resolve()
+    # a copy outside the checkout: its links were written for derivations/, where it came from
+    rel = (path.relative_to(ROOT) if path.is_relative_to(ROOT) else DERIVATIONS.relative_to(
+        DERIVATIONS.parent) / path.name).as_posix()
     folder = pathlib.PurePosixPath(rel).parent.as_posix()
     nb = nbformat.v4.new_notebook()
     nb.metadata = {"kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python",
@@ -706,7 +740,7 @@ def main(argv=None) -> int:
     lift_parser.add_argument("--out", type=pathlib.Path, help="default: lifted_NN_step.ipynb here")
     lift_parser.add_argument("--url", help="the repository's public address, for the links (default: "
                              "CITATION.cff's repository-code, else the git remote origin)")
-    index_parser = commands.add_parser("index", help=f"write {INDEX.relative_to(ROOT)}")
+    index_parser = commands.add_parser("index", help=f"write derivations/{INDEX.name}")
     index_parser.add_argument("--check", action="store_true", help="only say whether it is current")
     args = parser.parse_args(argv)
     if args.command == "lift":
