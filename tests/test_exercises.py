@@ -4,6 +4,7 @@ nbgrader's stub in place of each solution region, the checks cells kept, nothing
 tests/test_steps.py, which runs the steps once for both purposes.)"""
 import importlib.util
 import pathlib
+import shutil
 import sys
 
 import nbformat
@@ -57,3 +58,34 @@ def test_solutions_replaced_checks_kept(written, path):
 def test_a_missing_notebook_is_named(tmp_path):
     with pytest.raises(SystemExit, match="no such notebook: nowhere.ipynb"):
         exercises.main(["--out", str(tmp_path), "nowhere.ipynb"])
+
+
+def test_an_out_that_would_overwrite_an_input_is_refused(tmp_path):
+    """--out DIR with DIR/nb.ipynb among the inputs would replace the solutions by stubs."""
+    source = tmp_path / NOTEBOOKS[5].name
+    shutil.copy(NOTEBOOKS[5], source)
+    before = source.read_bytes()
+    with pytest.raises(SystemExit, match="is one of the notebooks it reads"):
+        exercises.main(["--out", str(tmp_path), str(source)])
+    assert source.read_bytes() == before
+    with pytest.raises(SystemExit, match="is one of the notebooks it reads"):  # the default inputs
+        exercises.main(["--out", str(ROOT / "derivations")])
+
+
+def test_only_its_own_unchanged_exercises_are_rewritten(tmp_path):
+    """A file the tool did not write, or one a student changed since, is kept and named."""
+    path, out = NOTEBOOKS[5], tmp_path / "exercises"
+    exercises.main(["--out", str(out), str(path)])
+    target = out / path.name
+    exercises.main(["--out", str(out), str(path)])  # its own, unchanged: written again
+    nb = nbformat.read(target, 4)
+    nb.cells[-1].source += "\n# the student's work"
+    nbformat.write(nb, target)
+    changed = target.read_bytes()
+    with pytest.raises(SystemExit, match="was changed since"):
+        exercises.main(["--out", str(out), str(path)])
+    assert target.read_bytes() == changed
+    target.write_text("my notes")
+    with pytest.raises(SystemExit, match="was not written by"):
+        exercises.main(["--out", str(out), str(path)])
+    assert target.read_text() == "my notes"

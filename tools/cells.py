@@ -44,6 +44,7 @@ import argparse
 import ast
 import copy
 import dataclasses
+import hashlib
 import inspect
 import json
 import pathlib
@@ -500,6 +501,46 @@ class StepRunner:
         if namespace is not None:
             namespace.update(names)
         return outcome
+
+
+# --- the notebooks the tools write --------------------------------------------------------------
+
+WRITTEN = "ddmr_written"  # notebook metadata: which tool wrote it, and a hash of its cells' sources
+
+
+def _sources_hash(nb) -> str:
+    return hashlib.sha256(json.dumps([_source(c) for c in nb["cells"]]).encode()).hexdigest()
+
+
+def mark_written(nb, tool: str):
+    """`nb` (nbformat JSON) marked as written by `tool`: it may write it again while no cell's
+    source has changed (outputs may: a student ran it)."""
+    nb["metadata"][WRITTEN] = {"by": tool, "cells": _sources_hash(nb)}
+    return nb
+
+
+def may_not_write(path, tool: str, inputs=()) -> str | None:
+    """Why `tool` may not write the notebook `path`, or None: it is one of the notebooks the tool
+    reads (`inputs`), a folder, or a file the tool did not write or that was changed since."""
+    path = pathlib.Path(path)
+    if any(path.resolve() == pathlib.Path(i).resolve() for i in inputs):
+        return f"{path} is one of the notebooks it reads"
+    if not path.exists():
+        return None
+    if path.is_dir():
+        return f"{path} is a folder"
+    try:
+        nb = json.loads(path.read_text(encoding="utf-8"))
+        mark = nb["metadata"][WRITTEN]
+        by, written = mark["by"], mark["cells"]
+        changed = written != _sources_hash(nb)
+    except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError):
+        by = None
+    if by != tool:
+        return f"{path} exists and was not written by {tool}"
+    if changed:
+        return f"{path} was changed since {tool} wrote it"
+    return None
 
 
 # --- lifting a step, with its explanation -------------------------------------------------------

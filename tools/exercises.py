@@ -12,8 +12,13 @@ nbgrader does it, by
 using nbgrader's own ClearSolutions preprocessor (nbgrader is pinned in environment.txt; it
 installs beside the pinned Jupyter without changing a pin), which also refuses a solution region
 in a cell without nbgrader's solution metadata.  The checks cells stay as they are.  For a course
-nbgrader grades (locked, graded checks that do not hand out the answer), see `make course`.  Outputs are cleared, so a student sees no answer.  exercises/ is not
-committed (.gitignore); it is regenerated from the notebooks, never kept by hand.
+nbgrader grades (locked, graded checks that do not hand out the answer), see `make course`.
+Outputs are cleared, so a student sees no answer.  exercises/ is not committed (.gitignore); it
+is regenerated from the notebooks, never kept by hand.
+
+A notebook it writes records so (cells.mark_written); it writes a target again only when it
+wrote it and no cell's source changed since (a student's answers are kept), never over one of
+its inputs nor over a file it did not write: it names the file and writes nothing.
 """
 from __future__ import annotations
 
@@ -26,7 +31,12 @@ import nbformat
 from ddmr.files import atomic_path
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+if str(ROOT / "tools") not in sys.path:
+    sys.path.insert(0, str(ROOT / "tools"))
+import cells  # noqa: E402  (tools/cells.py)
+
 STUB = "raise NotImplementedError()"
+TOOL = "tools/exercises.py"  # what a notebook it wrote records (cells.mark_written)
 
 
 def student_version(nb):
@@ -48,30 +58,57 @@ def stripped_cells(source_nb, student_nb):
 
 
 def write(paths, out: pathlib.Path) -> list[pathlib.Path]:
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
+    """The exercise of each derivation notebook in `paths`, written into the folder `out`.
+
+    Every input and every target is checked before anything is written: a ValueError names the
+    first that is wrong (an input that is not a derivation; a target that is an input, or a file
+    this tool did not write, or one changed since: a student's work), and nothing is written."""
+    out = pathlib.Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file, not a folder")
     for path in paths:
+        try:
+            cells.parse(path)
+        except ValueError as error:  # StructureError and a file that is not JSON
+            raise ValueError(f"{path} is not a derivation notebook ({error})") from None
+    targets = [out / pathlib.Path(path).name for path in paths]
+    if len(set(targets)) != len(targets):
+        raise ValueError(f"two notebooks given have the same name: {', '.join(map(str, paths))}")
+    for target in targets:
+        reason = cells.may_not_write(target, TOOL, paths)
+        if reason:
+            raise ValueError(f"{reason}; nothing was written")
+    out.mkdir(parents=True, exist_ok=True)
+    for path, target in zip(paths, targets):
         nb = nbformat.read(path, as_version=4)
-        student = student_version(nb)
-        target = out / pathlib.Path(path).name
+        student = cells.mark_written(student_version(nb), TOOL)
         with atomic_path(target) as tmp:  # an interrupt never leaves half a notebook
             nbformat.write(student, str(tmp))
-        written.append(target)
         print(f"{target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}: "
               f"{len(stripped_cells(nb, student))} steps to fill in")
-    return written
+    return targets
+
+
+def folder(text: str) -> pathlib.Path:
+    """An --out argument: a folder's path, not blank."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is blank: name a folder")
+    return pathlib.Path(text)
 
 
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=pathlib.Path, default=ROOT / "exercises")
+    parser.add_argument("--out", type=folder, default=ROOT / "exercises")
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
     missing = [p for p in paths if not p.is_file()]
     if missing:
         sys.exit(f"no such notebook: {', '.join(map(str, missing))}")
-    write(paths, args.out)
+    try:
+        write(paths, args.out)
+    except ValueError as error:
+        sys.exit(f"tools/exercises.py: {error}")
 
 
 if __name__ == "__main__":
