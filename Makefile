@@ -91,12 +91,15 @@ exercises: $(STAMP)
 
 # An nbgrader course in _build/course/: nbgrader_config.py and source/NN_name/, one
 # assignment per derivation notebook.  In that folder `nbgrader generate_assignment NN_name` and
-# `nbgrader autograde NN_name` need no extra flags.  Only source/ is rewritten: a course's
-# gradebook, releases and submissions there are kept.
+# `nbgrader autograde NN_name` need no extra flags.  Only the assignments it makes are written
+# (each file atomically, after all are built); into an existing course too: the course's own
+# nbgrader_config.py, its other assignments, gradebook, releases and submissions are kept, and a
+# course notebook changed since it was written is refused, naming it.  COURSE_NOTEBOOKS: some
+# derivation notebooks only (default: all).
 COURSE_OUT := _build/course
+COURSE_NOTEBOOKS :=
 course: $(STAMP)
-	rm -rf $(COURSE_OUT)/source
-	$(PY) tools/course.py --out $(COURSE_OUT)
+	$(PY) tools/course.py --out $(COURSE_OUT) $(COURSE_NOTEBOOKS)
 
 clean-venv:
 	rm -rf $(VENV)

@@ -18,6 +18,7 @@ import io
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -444,3 +445,70 @@ def test_answer_called_sees_the_previous_cell_only(coursework):
     coursework.new_cell()
     assert coursework.answer_called("ddmr.control.lyapunov_V2")
     assert not coursework.answer_called("ddmr.control.lyapunov_V1")
+
+
+# --- an existing course: its own config, its other assignments and its edits are kept --------------
+
+PARAMETERS = DERIVATIONS / "00_parameters.ipynb"  # no graded step: its course builds in a second
+
+
+def write_course(folder, *notebooks, check=True):
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(folder),
+                           *map(str, notebooks or (PARAMETERS,))],
+                          capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, DDMR_FIGURES_DIR=str(folder / "figures")))
+    assert not check or done.returncode == 0, done.stderr
+    return done
+
+
+@pytest.mark.slow  # each write_course is a fresh interpreter importing SymPy and nbgrader
+def test_an_existing_course_keeps_its_own_config(tmp_path):
+    folder = tmp_path / "course"
+    folder.mkdir()
+    own = 'c = get_config()  # noqa: F821\nc.CourseDirectory.course_id = "robotics-101"\n'
+    (folder / "nbgrader_config.py").write_text(own)
+    done = write_course(folder)
+    assert (folder / "nbgrader_config.py").read_text() == own
+    assert "kept" in done.stdout and "DDMR_FIGURES_DIR" in done.stdout  # what ours would add
+    assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
+def test_make_course_keeps_the_other_assignments(tmp_path):
+    """Only the assignments the tool makes are written; the course's others stay."""
+    folder = tmp_path / "course"
+    other = folder / "source" / "homework_1" / "homework_1.ipynb"
+    notes = folder / "source" / "00_parameters" / "notes.md"
+    for path in (other, notes):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("the instructor's")
+    done = subprocess.run(["make", "-s", "--no-print-directory", "-o", ".venv/.installed", "course",
+                           f"COURSE_OUT={folder}", f"COURSE_NOTEBOOKS={PARAMETERS}",
+                           f"PY={sys.executable}"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=600, env=dict(os.environ, DDMR_FIGURES_DIR=str(tmp_path / "figures")))
+    assert done.returncode == 0, done.stderr
+    assert other.read_text() == notes.read_text() == "the instructor's"
+    assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
+
+
+@pytest.mark.slow
+def test_a_course_notebook_edited_since_is_kept(tmp_path):
+    folder = tmp_path / "course"
+    write_course(folder)
+    write_course(folder)  # its own, unchanged: written again
+    target = folder / "source" / "00_parameters" / "00_parameters.ipynb"
+    nb = json.loads(target.read_text())
+    nb["cells"][-1]["source"] = ["# the instructor's edit"]
+    target.write_text(json.dumps(nb))
+    edited = target.read_bytes()
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "was changed since" in done.stderr and "Traceback" not in done.stderr
+    assert target.read_bytes() == edited
+    target.write_text("not a notebook")
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "was not written by" in done.stderr
+    (folder / "source" / "00_parameters" / "coursework.py").write_text("# the instructor's helpers\n")
+    target.unlink()
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "coursework.py" in done.stderr and "was not written by" in done.stderr

@@ -65,6 +65,9 @@ import cells  # noqa: E402  (tools/cells.py)
 
 OUT = ROOT / "_build" / "course"
 COURSE_ID = "ddmr-derivations"
+TOOL = "tools/course.py"  # what a course notebook it wrote records (cells.mark_written)
+#: What a course's own nbgrader_config.py, which is kept, may lack of the one this tool writes.
+CONFIG_SETTINGS = ("c.Execute.timeout", "DDMR_FIGURES_DIR")
 ANSWER_MODULES = ("ddmr.kinematics", "ddmr.dynamics", "ddmr.control")  # = coursework.WATCHED
 #: Functions of those modules that are notation or tools, not a step's answer.
 TOOLS = {"ddmr.kinematics.tidy", "ddmr.kinematics.q_vector", "ddmr.kinematics.q_dot_vector",
@@ -364,22 +367,70 @@ def create_gradebook(path: pathlib.Path) -> None:
         os.environ["PATH"] = old
 
 
+def _first_line(path: pathlib.Path) -> str | None:
+    try:
+        return path.read_text(encoding="utf-8").split("\n", 1)[0]
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def check_targets(out: pathlib.Path, paths) -> None:
+    """A ValueError naming the first input or target that is wrong, before anything is written:
+    an input that is not a derivation; --out a file; a course notebook this tool did not write,
+    or one changed since (the instructor's edits); a coursework.py it did not write."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file, not a folder")
+    for path in paths:
+        try:
+            cells.parse(path)
+        except ValueError as error:  # StructureError and a file that is not JSON
+            raise ValueError(f"{path} is not a derivation notebook ({error})") from None
+    stems = [path.stem for path in paths]
+    if len(set(stems)) != len(stems):
+        raise ValueError(f"two notebooks given have the same name: {', '.join(map(str, paths))}")
+    ours = _first_line(TOOLS_DIR / "coursework.py")
+    for path in paths:
+        folder = out / "source" / path.stem
+        if folder.exists() and not folder.is_dir():
+            raise ValueError(f"{folder} is a file, not an assignment's folder; nothing was written")
+        reason = cells.may_not_write(folder / path.name, TOOL, paths)
+        helpers = folder / "coursework.py"
+        if reason is None and helpers.exists() and _first_line(helpers) != ours:
+            reason = f"{helpers} exists and was not written by {TOOL}"
+        if reason:
+            raise ValueError(f"{reason}; nothing was written")
+    config = out / "nbgrader_config.py"
+    if config.exists() and not config.is_file():
+        raise ValueError(f"{config} is not a file; nothing was written")
+
+
 def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
-    """The course directory `out`: nbgrader_config.py and one assignment per notebook."""
-    out = pathlib.Path(out)
+    """The course directory `out`: nbgrader_config.py, unless it has one, and one assignment per
+    notebook.  Only this tool's assignments (source/<stem>/<stem>.ipynb and its coursework.py) are
+    written, each file atomically, after every notebook is built; a course's own config, its
+    other assignments and files, gradebook, releases and submissions are left as they are."""
+    out, paths = pathlib.Path(out), [pathlib.Path(path) for path in paths]
+    check_targets(out, paths)
+    built = [(path, *student_notebook(path)[:2]) for path in paths]  # all, before any is written
     (out / "source").mkdir(parents=True, exist_ok=True)
-    (out / "nbgrader_config.py").write_text(CONFIG.replace("{course_id}", COURSE_ID))
+    config, ours = out / "nbgrader_config.py", CONFIG.replace("{course_id}", COURSE_ID)
+    if not config.exists():
+        with atomic_path(config) as tmp:
+            tmp.write_text(ours)
+    elif config.read_text(encoding="utf-8", errors="replace") != ours and not quiet:
+        lacks = [s for s in CONFIG_SETTINGS if s not in config.read_text(encoding="utf-8", errors="replace")]
+        print(f"{config}: the course's own, kept" + (f" (tools/course.py's would also set "
+                                                       f"{', '.join(lacks)})" if lacks else ""))
     create_gradebook(out / "gradebook.db")
     reports = {}
-    for path in paths:
-        path = pathlib.Path(path)
-        nb, report, _ = student_notebook(path)
+    for path, nb, report in built:
         folder = out / "source" / path.stem
         folder.mkdir(parents=True, exist_ok=True)
-        shutil.copy(TOOLS_DIR / "coursework.py", folder / "coursework.py")
+        with atomic_path(folder / "coursework.py") as tmp:
+            shutil.copyfile(TOOLS_DIR / "coursework.py", tmp)
         target = folder / path.name
         with atomic_path(target) as tmp:  # an interrupt never leaves half a notebook
-            nbformat.write(nb, tmp)
+            nbformat.write(cells.mark_written(nb, TOOL), tmp)
         reports[path.stem] = report
         if not quiet:
             held = sum(len(r["held"]) for r in report.values())
@@ -389,16 +440,26 @@ def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
     return reports
 
 
+def folder(text: str) -> pathlib.Path:
+    """An --out argument: a folder's path, not blank."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is blank: name a folder")
+    return pathlib.Path(text)
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=pathlib.Path, default=OUT)
+    parser.add_argument("--out", type=folder, default=OUT)
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
     missing = [p for p in paths if not p.is_file()]
     if missing:
         sys.exit(f"no such notebook: {', '.join(map(str, missing))}")
-    write(args.out, paths)
+    try:
+        write(args.out, paths)
+    except (ValueError, RuntimeError) as error:  # a refusal, or a solution that fails its checks
+        sys.exit(f"tools/course.py: {error}")
     print(f"in {args.out}: nbgrader generate_assignment NAME, then nbgrader autograde NAME "
           f"({', '.join(p.stem for p in paths)})")
 
