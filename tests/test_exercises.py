@@ -72,6 +72,7 @@ def test_an_out_that_would_overwrite_an_input_is_refused(tmp_path):
         exercises.main(["--out", str(ROOT / "derivations")])
 
 
+@pytest.mark.slow
 def test_only_its_own_unchanged_exercises_are_rewritten(tmp_path):
     """A file the tool did not write, or one a student changed since, is kept and named."""
     path, out = NOTEBOOKS[5], tmp_path / "exercises"

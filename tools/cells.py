@@ -268,9 +268,9 @@ def import_bindings(imports: str) -> dict:
 
 def is_helper(value) -> bool:
     """A module, or anything callable that is not a SymPy expression (a symbol is callable)."""
-    import sympy
-
-    return inspect.ismodule(value) or (callable(value) and not isinstance(value, sympy.Basic))
+    sympy = sys.modules.get("sympy")  # not imported: nothing is a SymPy expression
+    return inspect.ismodule(value) or (
+        callable(value) and not (sympy is not None and isinstance(value, sympy.Basic)))
 
 
 def _leading_imports(tree: ast.Module) -> set:
