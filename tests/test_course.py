@@ -512,3 +512,110 @@ def test_a_course_notebook_edited_since_is_kept(tmp_path):
     target.unlink()
     done = write_course(folder, check=False)
     assert done.returncode == 1 and "coursework.py" in done.stderr and "was not written by" in done.stderr
+
+
+# --- bad input to the course's tools: one clear line, a non-zero exit, never a traceback ----------
+
+import exercises  # noqa: E402  (tools/exercises.py)
+
+TOOLS = {  # the tool's command line, as a function of its arguments (a notebook last)
+    "lift": lambda out, notebook: cells.main(["lift", str(notebook), "any_step", "--url",
+                                              "https://example.org/ddmr", "--out", str(out / "x.ipynb")]),
+    "exercises": lambda out, notebook: exercises.main(["--out", str(out), str(notebook)]),
+    "course": lambda out, notebook: course.main(["--out", str(out), str(notebook)]),
+}
+
+
+def bad_inputs(folder):
+    """(what the message says, a path given where a derivation notebook goes)."""
+    folder.mkdir()
+    (folder / "not_json.ipynb").write_text("{")
+    (folder / "binary.ipynb").write_bytes(b"\xff\xfe\x00")
+    (folder / "no_source.ipynb").write_text('{"cells": [{"cell_type": "code", "metadata": {}}]}')
+    (folder / "no_cells.ipynb").write_text('{"metadata": {}}')
+    (folder / "dir.ipynb").mkdir()
+    return [("not JSON", folder / "not_json.ipynb"), ("not JSON", folder / "binary.ipynb"),
+            ("the cell has no source", folder / "no_source.ipynb"),
+            ("no list of cells", folder / "no_cells.ipynb"),
+            ("is not a derivation notebook", ROOT / "reproduce" / "01_main_scenario.ipynb"),
+            ("is a folder, not a notebook", folder / "dir.ipynb")]
+
+
+@pytest.mark.parametrize("tool", TOOLS)
+def test_a_bad_notebook_gets_one_clear_line(tool, tmp_path, capsys):
+    for message, path in bad_inputs(tmp_path / "inputs"):
+        with pytest.raises(SystemExit) as stop:
+            TOOLS[tool](tmp_path / "out", path)
+        text = str(stop.value.code)
+        assert isinstance(stop.value.code, str) and message in text and len(text.splitlines()) == 1, (
+            f"{tool} given {path.name}: {text!r}")
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("*.ipynb"))
+
+
+@pytest.mark.parametrize("tool", ["exercises", "course"])
+def test_an_out_that_is_a_file_or_blank_is_refused(tool, tmp_path, capsys):
+    main = {"exercises": exercises.main, "course": course.main}[tool]
+    (tmp_path / "a_file").write_text("mine")
+    derivation = DERIVATIONS / "05_error_dynamics.ipynb"
+    with pytest.raises(SystemExit, match="is a file, not a folder"):
+        main(["--out", str(tmp_path / "a_file"), str(derivation)])
+    assert (tmp_path / "a_file").read_text() == "mine"
+    with pytest.raises(SystemExit) as stop:  # argparse: usage and one line, status 2
+        main(["--out", " ", str(derivation)])
+    assert stop.value.code == 2 and "is blank" in capsys.readouterr().err
+    (tmp_path / "copy").mkdir()
+    copy = shutil.copy(derivation, tmp_path / "copy")
+    with pytest.raises(SystemExit, match="same name"):  # two notebooks for one target
+        main(["--out", str(tmp_path / "out"), str(derivation), str(copy)])
+    assert not (tmp_path / "out").exists()
+
+
+def test_lift_refuses_odd_arguments_and_outs(tmp_path, capsys):
+    url = ["--url", "https://example.org/ddmr"]
+    odd = {"name a step of 03_dynamics_about_C.ipynb too": ["lift", "03"],
+           "has no step ''": ["lift", "03:"],
+           "no derivation notebook ''": ["lift", "::"],
+           "is a folder": ["lift", "03:reduction", "--out", str(tmp_path), *url],
+           "is one of the notebooks it reads": ["lift", "03:reduction", "--out",
+                                                str(DERIVATIONS / "03_dynamics_about_C.ipynb"), *url],
+           "was not written by": ["lift", "03:reduction", "--out", str(tmp_path / "notes.txt"), *url],
+           "is not a public address": ["lift", "03:reduction", "--out", str(tmp_path / "x.ipynb"),
+                                       "--url", "file:///somewhere"]}
+    (tmp_path / "notes.txt").write_text("mine")
+    for message, argv in odd.items():
+        with pytest.raises(SystemExit, match=message):
+            cells.main(argv)
+    assert (tmp_path / "notes.txt").read_text() == "mine" and not (tmp_path / "x.ipynb").exists()
+    for argv in (["lift"], ["index", "extra"], ["lift", "03:reduction", "--out", ""]):
+        with pytest.raises(SystemExit) as stop:
+            cells.main(argv)
+        assert stop.value.code == 2  # argparse's usage and one line
+
+
+@pytest.mark.slow  # three fresh interpreters
+def test_the_command_lines_print_no_traceback(tmp_path):
+    (tmp_path / "not_json.ipynb").write_text("{")
+    for command in ([sys.executable, "-m", "tools.cells", "lift", str(tmp_path / "not_json.ipynb"), "x"],
+                    [sys.executable, str(ROOT / "tools" / "exercises.py"), "--out", str(tmp_path / "out"),
+                     str(tmp_path / "not_json.ipynb")],
+                    [sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(tmp_path / "out"),
+                     str(tmp_path / "not_json.ipynb")]):
+        done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 1 and "not JSON" in done.stderr and "Traceback" not in done.stderr, (
+            command, done.stderr)
+
+
+@pytest.mark.slow
+def test_a_derivation_copied_outside_the_checkout(tmp_path):
+    """Each tool takes a derivation copied elsewhere as it takes it in derivations/."""
+    copy = tmp_path / "mine" / "05_error_dynamics.ipynb"
+    copy.parent.mkdir()
+    shutil.copy(DERIVATIONS / copy.name, copy)
+    lifted = tmp_path / "lifted.ipynb"
+    assert cells.main(["lift", str(copy), "error_pose", "--out", str(lifted), "--url",
+                       "https://example.org/ddmr"]) == 0
+    assert "https://example.org/ddmr/blob/main/derivations/05_error_dynamics.ipynb" in lifted.read_text()
+    exercises.main(["--out", str(tmp_path / "exercises"), str(copy)])
+    assert (tmp_path / "exercises" / copy.name).is_file()
+    write_course(tmp_path / "course", copy)
+    assert (tmp_path / "course" / "source" / copy.stem / copy.name).is_file()

@@ -159,6 +159,28 @@ def check_messages(source: str, where: str) -> None:
                                  f"({ast.get_source_segment(source, node)[:80]!r})")
 
 
+def read_cells(path: pathlib.Path) -> list:
+    """The cells of the notebook at `path`, or a StructureError that says why there are none."""
+    try:
+        nb = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise StructureError(f"{path}: no such notebook") from None
+    except IsADirectoryError:
+        raise StructureError(f"{path}: a folder, not a notebook") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise StructureError(f"{path.name}: not a notebook (not JSON: {error})") from None
+    cells = nb.get("cells") if isinstance(nb, dict) else None
+    if not isinstance(cells, list) or not all(isinstance(c, dict) and "cell_type" in c for c in cells):
+        raise StructureError(f"{path.name}: not a notebook (no list of cells)")
+    for index, cell in enumerate(cells):
+        source = cell.get("source")
+        if source is None:
+            raise StructureError(f"{path.name}, cell {index}: the cell has no source")
+        if not isinstance(source, (str, list)) or not all(isinstance(s, str) for s in source):
+            raise StructureError(f"{path.name}, cell {index}: its source is not text ({source!r:.40})")
+    return cells
+
+
 def _syntax(source: str, where: str) -> ast.Module:
     try:
         return ast.parse(source)
@@ -199,7 +221,7 @@ def _checks_cell(step: Step, cell, index: int, path: pathlib.Path) -> Step:
 def parse(path) -> Notebook:
     """The import cell and the steps of the notebook at `path`, checked."""
     path = pathlib.Path(path)
-    cells = json.loads(path.read_text())["cells"]
+    cells = read_cells(path)
     code = [(i, c) for i, c in enumerate(cells) if c["cell_type"] == "code"]
     if not code:
         raise StructureError(f"{path.name}: no code cell")
@@ -684,24 +706,43 @@ def qualified(path: pathlib.Path, name: str) -> str:
     return f"{pathlib.Path(path).name[:2]}:{name}"
 
 
+def _derivation(path: pathlib.Path) -> Notebook:
+    try:
+        return parse(path)
+    except StructureError as error:
+        raise StructureError(f"{path} is not a derivation notebook ({error})") from None
+
+
+def _notebook_named(spec: str) -> pathlib.Path | None:
+    """The notebook `spec` names: a path to a file, or a derivation's stem or two-digit number."""
+    path = pathlib.Path(spec)
+    if path.is_file():
+        return path.resolve()
+    matches = [p for p in notebooks() if spec and (spec in (p.stem, p.name[:2]) or path.stem == p.stem)]
+    return matches[0] if len(matches) == 1 else None
+
+
 def find(spec: str, step: str | None = None) -> tuple[Notebook, str]:
     """The notebook and step named by `spec` (a path, a stem or its two-digit number, with
     `step`), by 'NN:step', or by a step name that only one notebook has."""
     if step is None and ":" in spec:
         spec, step = spec.split(":", 1)
     if step is None:  # a bare step name: it must be unique across the notebooks
-        owners = [p for p in notebooks() if spec in {s.name for s in parse(p).steps}]
+        owners = [p for p in notebooks() if spec in {s.name for s in _derivation(p).steps}]
+        if not owners and _notebook_named(spec) is not None:
+            notebook = _derivation(_notebook_named(spec))
+            raise SystemExit(f"name a step of {notebook.path.name} too: {spec}:STEP, one of "
+                             f"{', '.join(s.name for s in notebook.steps)}")
         if len(owners) != 1:
             raise SystemExit(f"step {spec!r} is in {len(owners)} notebooks"
                              + (f": qualify it ({', '.join(qualified(p, spec) for p in owners)})" if owners else ""))
         return parse(owners[0]), spec
-    path = pathlib.Path(spec).resolve()
-    if not path.is_file():
-        matches = [p for p in notebooks() if p.stem == spec or p.name[:2] == spec or p.stem == path.stem]
-        if len(matches) != 1:
-            raise SystemExit(f"no derivation notebook {spec!r} (try one of {', '.join(p.stem for p in notebooks())})")
-        path = matches[0]
-    notebook = parse(path)
+    if spec and pathlib.Path(spec).is_dir():
+        raise SystemExit(f"{spec} is a folder, not a notebook")
+    path = _notebook_named(spec)
+    if path is None:
+        raise SystemExit(f"no derivation notebook {spec!r} (try one of {', '.join(p.stem for p in notebooks())})")
+    notebook = _derivation(path)
     try:
         notebook.step(step)
     except KeyError as error:
@@ -772,31 +813,50 @@ def index() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _output(text: str) -> pathlib.Path:
+    """A --out argument: a file's path, not blank."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("is blank: name a file")
+    return pathlib.Path(text)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tools.cells", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", required=True)
     lift_parser = commands.add_parser("lift", help="write a notebook of a step, what it needs, and their text")
     lift_parser.add_argument("notebook", help="a notebook (path, stem or NN), 'NN:step', or a unique step name")
     lift_parser.add_argument("step", nargs="?")
-    lift_parser.add_argument("--out", type=pathlib.Path, help="default: lifted_NN_step.ipynb here")
+    lift_parser.add_argument("--out", type=_output, help="default: lifted_NN_step.ipynb here")
     lift_parser.add_argument("--url", help="the repository's public address, for the links (default: "
                              "CITATION.cff's repository-code, else the git remote origin)")
     index_parser = commands.add_parser("index", help=f"write derivations/{INDEX.name}")
     index_parser.add_argument("--check", action="store_true", help="only say whether it is current")
     args = parser.parse_args(argv)
-    if args.command == "lift":
-        import nbformat
+    try:
+        return _lift(args) if args.command == "lift" else _index(args)
+    except (ValueError, RuntimeError, OSError) as error:  # StructureError is a ValueError
+        sys.exit(f"python -m tools.cells {args.command}: {error}")
 
-        notebook, name = find(args.notebook, args.step)
-        out = args.out or pathlib.Path(f"lifted_{notebook.path.name[:2]}_{name}.ipynb")
-        try:
-            lifted = lift(notebook, name, args.url)
-        except RuntimeError as error:  # no address for the links: say so, without a traceback
-            sys.exit(f"python -m tools.cells lift: {error}")
-        with atomic_path(out) as tmp:  # an interrupt never leaves half a notebook
-            nbformat.write(lifted, tmp)
-        print(f"{out}: step {qualified(notebook.path, name)} with {len(notebook.step(name).needs)} steps it needs")
-        return 0
+
+LIFT = "python -m tools.cells lift"  # what a notebook it wrote records (mark_written)
+
+
+def _lift(args) -> int:
+    import nbformat
+
+    notebook, name = find(args.notebook, args.step)
+    out = args.out or pathlib.Path(f"lifted_{notebook.path.name[:2]}_{name}.ipynb")
+    reason = may_not_write(out, LIFT, [notebook.path])
+    if reason:
+        raise ValueError(f"{reason}; nothing was written")
+    lifted = mark_written(lift(notebook, name, args.url), LIFT)
+    with atomic_path(out) as tmp:  # an interrupt never leaves half a notebook
+        nbformat.write(lifted, tmp)
+    print(f"{out}: step {qualified(notebook.path, name)} with {len(notebook.step(name).needs)} steps it needs")
+    return 0
+
+
+def _index(args) -> int:
     text = index()
     if args.check:
         current = INDEX.is_file() and INDEX.read_text() == text

@@ -453,12 +453,15 @@ def main(argv):
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
+    folders = [p for p in paths if p.is_dir()]
+    if folders:
+        sys.exit(f"{folders[0]} is a folder, not a notebook")
     missing = [p for p in paths if not p.is_file()]
     if missing:
         sys.exit(f"no such notebook: {', '.join(map(str, missing))}")
     try:
         write(args.out, paths)
-    except (ValueError, RuntimeError) as error:  # a refusal, or a solution that fails its checks
+    except (ValueError, RuntimeError, OSError) as error:  # a refusal, a failing solution, a disk
         sys.exit(f"tools/course.py: {error}")
     print(f"in {args.out}: nbgrader generate_assignment NAME, then nbgrader autograde NAME "
           f"({', '.join(p.stem for p in paths)})")

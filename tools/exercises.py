@@ -102,12 +102,15 @@ def main(argv):
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
+    folders = [p for p in paths if p.is_dir()]
+    if folders:
+        sys.exit(f"{folders[0]} is a folder, not a notebook")
     missing = [p for p in paths if not p.is_file()]
     if missing:
         sys.exit(f"no such notebook: {', '.join(map(str, missing))}")
     try:
         write(paths, args.out)
-    except ValueError as error:
+    except (ValueError, OSError) as error:  # a refusal (it names the file), or a disk's error
         sys.exit(f"tools/exercises.py: {error}")
 
 
