@@ -848,7 +848,7 @@ def _lift(args) -> int:
     out = args.out or pathlib.Path(f"lifted_{notebook.path.name[:2]}_{name}.ipynb")
     reason = may_not_write(out, LIFT, [notebook.path])
     if reason:
-        raise ValueError(f"{reason}; nothing was written")
+        raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
     lifted = mark_written(lift(notebook, name, args.url), LIFT)
     with atomic_path(out) as tmp:  # an interrupt never leaves half a notebook
         nbformat.write(lifted, tmp)

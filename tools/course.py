@@ -398,7 +398,7 @@ def check_targets(out: pathlib.Path, paths) -> None:
         if reason is None and helpers.exists() and _first_line(helpers) != ours:
             reason = f"{helpers} exists and was not written by {TOOL}"
         if reason:
-            raise ValueError(f"{reason}; nothing was written")
+            raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
     config = out / "nbgrader_config.py"
     if config.exists() and not config.is_file():
         raise ValueError(f"{config} is not a file; nothing was written")

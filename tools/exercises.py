@@ -77,7 +77,7 @@ def write(paths, out: pathlib.Path) -> list[pathlib.Path]:
     for target in targets:
         reason = cells.may_not_write(target, TOOL, paths)
         if reason:
-            raise ValueError(f"{reason}; nothing was written")
+            raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
     out.mkdir(parents=True, exist_ok=True)
     for path, target in zip(paths, targets):
         nb = nbformat.read(path, as_version=4)
