@@ -706,7 +706,8 @@ def qualified(path: pathlib.Path, name: str) -> str:
     return f"{pathlib.Path(path).name[:2]}:{name}"
 
 
-def _derivation(path: pathlib.Path) -> Notebook:
+def derivation(path: pathlib.Path) -> Notebook:
+    """parse(path), its StructureError saying that `path` is not a derivation notebook."""
     try:
         return parse(path)
     except StructureError as error:
@@ -728,9 +729,9 @@ def find(spec: str, step: str | None = None) -> tuple[Notebook, str]:
     if step is None and ":" in spec:
         spec, step = spec.split(":", 1)
     if step is None:  # a bare step name: it must be unique across the notebooks
-        owners = [p for p in notebooks() if spec in {s.name for s in _derivation(p).steps}]
+        owners = [p for p in notebooks() if spec in {s.name for s in derivation(p).steps}]
         if not owners and _notebook_named(spec) is not None:
-            notebook = _derivation(_notebook_named(spec))
+            notebook = derivation(_notebook_named(spec))
             raise SystemExit(f"name a step of {notebook.path.name} too: {spec}:STEP, one of "
                              f"{', '.join(s.name for s in notebook.steps)}")
         if len(owners) != 1:
@@ -742,7 +743,7 @@ def find(spec: str, step: str | None = None) -> tuple[Notebook, str]:
     path = _notebook_named(spec)
     if path is None:
         raise SystemExit(f"no derivation notebook {spec!r} (try one of {', '.join(p.stem for p in notebooks())})")
-    notebook = _derivation(path)
+    notebook = derivation(path)
     try:
         notebook.step(step)
     except KeyError as error:
@@ -813,10 +814,10 @@ def index() -> str:
     return "\n".join(lines) + "\n"
 
 
-def _output(text: str) -> pathlib.Path:
-    """A --out argument: a file's path, not blank."""
+def output(text: str) -> pathlib.Path:
+    """An --out argument (argparse's type): a path, not blank."""
     if not text.strip():
-        raise argparse.ArgumentTypeError("is blank: name a file")
+        raise argparse.ArgumentTypeError("is blank: name where to write")
     return pathlib.Path(text)
 
 
@@ -826,7 +827,7 @@ def main(argv=None) -> int:
     lift_parser = commands.add_parser("lift", help="write a notebook of a step, what it needs, and their text")
     lift_parser.add_argument("notebook", help="a notebook (path, stem or NN), 'NN:step', or a unique step name")
     lift_parser.add_argument("step", nargs="?")
-    lift_parser.add_argument("--out", type=_output, help="default: lifted_NN_step.ipynb here")
+    lift_parser.add_argument("--out", type=output, help="default: lifted_NN_step.ipynb here")
     lift_parser.add_argument("--url", help="the repository's public address, for the links (default: "
                              "CITATION.cff's repository-code, else the git remote origin)")
     index_parser = commands.add_parser("index", help=f"write derivations/{INDEX.name}")

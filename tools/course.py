@@ -381,10 +381,7 @@ def check_targets(out: pathlib.Path, paths) -> None:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file, not a folder")
     for path in paths:
-        try:
-            cells.parse(path)
-        except ValueError as error:  # StructureError and a file that is not JSON
-            raise ValueError(f"{path} is not a derivation notebook ({error})") from None
+        cells.derivation(path)  # a StructureError (a ValueError) names what is wrong
     stems = [path.stem for path in paths]
     if len(set(stems)) != len(stems):
         raise ValueError(f"two notebooks given have the same name: {', '.join(map(str, paths))}")
@@ -440,16 +437,9 @@ def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
     return reports
 
 
-def folder(text: str) -> pathlib.Path:
-    """An --out argument: a folder's path, not blank."""
-    if not text.strip():
-        raise argparse.ArgumentTypeError("is blank: name a folder")
-    return pathlib.Path(text)
-
-
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=folder, default=OUT)
+    parser.add_argument("--out", type=cells.output, default=OUT)
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))

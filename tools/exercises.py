@@ -67,10 +67,7 @@ def write(paths, out: pathlib.Path) -> list[pathlib.Path]:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file, not a folder")
     for path in paths:
-        try:
-            cells.parse(path)
-        except ValueError as error:  # StructureError and a file that is not JSON
-            raise ValueError(f"{path} is not a derivation notebook ({error})") from None
+        cells.derivation(path)  # a StructureError (a ValueError) names what is wrong
     targets = [out / pathlib.Path(path).name for path in paths]
     if len(set(targets)) != len(targets):
         raise ValueError(f"two notebooks given have the same name: {', '.join(map(str, paths))}")
@@ -89,16 +86,9 @@ def write(paths, out: pathlib.Path) -> list[pathlib.Path]:
     return targets
 
 
-def folder(text: str) -> pathlib.Path:
-    """An --out argument: a folder's path, not blank."""
-    if not text.strip():
-        raise argparse.ArgumentTypeError("is blank: name a folder")
-    return pathlib.Path(text)
-
-
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=folder, default=ROOT / "exercises")
+    parser.add_argument("--out", type=cells.output, default=ROOT / "exercises")
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
