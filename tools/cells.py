@@ -359,11 +359,11 @@ def helpers(notebook: Notebook, namespace: dict) -> list:
 
 def check_helper_imports(notebook: Notebook, namespace: dict) -> None:
     """Each checks cell imports the helpers it uses (`namespace`: the import cell's names)."""
-    functions = step_functions(notebook)
+    functions, bound = step_functions(notebook), helpers(notebook, namespace)
     for step in notebook.steps:
         if step.checks is None:
             continue
-        missing = unimported_helpers(step.checks, helpers(notebook, namespace), functions)
+        missing = unimported_helpers(step.checks, bound, functions)
         if missing:
             raise StructureError(
                 f"{notebook.path.name}, cell {step.checks_index}: the checks of {step.name!r} use "
@@ -664,8 +664,8 @@ def lift(notebook: Notebook, name: str, url: str | None = None) -> dict:
     step = notebook.step(name)
     path = notebook.path.resolve()
     # a copy outside the checkout: its links were written for derivations/, where it came from
-    rel = (path.relative_to(ROOT) if path.is_relative_to(ROOT) else DERIVATIONS.relative_to(
-        DERIVATIONS.parent) / path.name).as_posix()
+    rel = (path.relative_to(ROOT) if path.is_relative_to(ROOT)
+           else pathlib.Path(DERIVATIONS.name) / path.name).as_posix()
     folder = pathlib.PurePosixPath(rel).parent.as_posix()
     nb = nbformat.v4.new_notebook()
     nb.metadata = {"kernelspec": {"display_name": "Python 3 (ipykernel)", "language": "python",

@@ -414,8 +414,8 @@ def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
     if not config.exists():
         with atomic_path(config) as tmp:
             tmp.write_text(ours)
-    elif config.read_text(encoding="utf-8", errors="replace") != ours and not quiet:
-        lacks = [s for s in CONFIG_SETTINGS if s not in config.read_text(encoding="utf-8", errors="replace")]
+    elif (kept := config.read_text(encoding="utf-8", errors="replace")) != ours and not quiet:
+        lacks = [setting for setting in CONFIG_SETTINGS if setting not in kept]
         print(f"{config}: the course's own, kept" + (f" (tools/course.py's would also set "
                                                        f"{', '.join(lacks)})" if lacks else ""))
     create_gradebook(out / "gradebook.db")
