@@ -368,3 +368,29 @@ def test_notebook_steps_groups_a_step_with_its_checks(tmp_path):
     steps = errata.notebook_steps(path)
     assert sorted(steps) == ["alpha", "beta"]
     assert "# erratum E2" in steps["alpha"] and "a = 1" in steps["alpha"]
+
+
+# --- --write never leaves a half-written file -----------------------------------------------------
+
+def test_a_write_that_fails_part_way_leaves_the_file_as_it_was(tmp_path):
+    # A disk that fills up part way through, simulated by a file-size limit of 32 KiB on the
+    # writing process (Python ignores SIGXFSZ, so the write fails with EFBIG instead of killing
+    # the process): the file is left whole, old, and no temporary file stays beside it.
+    import resource
+
+    path = tmp_path / "paper_errata.md"
+    stale = errata.ERRATA.read_text().replace("<!-- summary:start -->\n",
+                                              "<!-- summary:start -->\nstale\n", 1)
+    path.write_text(stale)
+    limit = 32 * 1024
+    assert len(stale.encode()) > 2 * limit
+
+    def limited():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    result = subprocess.run([sys.executable, str(TOOL), "--file", str(path), "--write"],
+                            capture_output=True, text=True, preexec_fn=limited, timeout=120)
+    assert result.returncode == 1, result.stderr
+    assert f"errata: {path}: cannot be written" in result.stderr and "Traceback" not in result.stderr
+    assert path.read_text() == stale, f"{len(path.read_text())} of {len(stale)} characters left"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["paper_errata.md"]

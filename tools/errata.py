@@ -20,6 +20,8 @@ import pathlib
 import re
 import sys
 
+from ddmr.files import atomic_path
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ERRATA = ROOT / "paper_errata.md"
 
@@ -369,8 +371,9 @@ def main(argv) -> int:
         if args.write:
             new = rewrite(text)
             if new != text:
-                try:
-                    args.file.write_text(new, encoding="utf-8")
+                try:  # whole or not at all: a full disk leaves the old file as it was
+                    with atomic_path(args.file) as tmp:
+                        tmp.write_text(new, encoding="utf-8")
                 except OSError as error:
                     return _fail(args.file, f"cannot be written ({error.strerror})")
             print(f"{args.file.name}: {len(parse(new))} entries; summary and index written")
