@@ -12,6 +12,12 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 project = "ddmr: Mao and Dai's differential-drive robot, rederived and reproduced"
 author = "the ddmr contributors"
+# The release: its version is pyproject.toml's (as the installed package reports it), its date
+# CITATION.cff's date-released; the footer of every page shows both, as the PDFs do.
+import ddmr_book  # noqa: E402
+
+version = release = ddmr_book.VERSION
+today = ddmr_book.RELEASE_DATE
 # The readers' front page; the README stays the repository's (on GitHub), and a page of the book.
 root_doc = "book/index"
 extensions = ["myst_nb", "sphinx-mathjax-offline", "ddmr_book", "sphinx.ext.autodoc",
@@ -50,7 +56,7 @@ myst_heading_anchors = 3
 
 html_theme = "sphinx_book_theme"
 html_title = "ddmr"
-html_theme_options = {"show_toc_level": 2}
+html_theme_options = {"show_toc_level": 2, "extra_footer": ddmr_book.footer_html()}
 # The theme's light/dark switch starts from the reader's system setting (without it the theme
 # logs a console error on the first page it shows).
 html_context = {"default_mode": "auto"}

@@ -75,6 +75,8 @@ def __getattr__(name):
     # one never rebinds an entry point's name to a module.
     if name in ENTRY_POINTS:
         return getattr(importlib.import_module(f"{__name__}.{ENTRY_POINTS[name]}"), name)
+    if name == "__version__":  # pyproject.toml's, as installed (read on first use)
+        return importlib.import_module("importlib.metadata").version(__name__)
     if not name.startswith("_") and (pathlib.Path(__file__).parent / f"{name}.py").is_file():
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
