@@ -13,12 +13,16 @@ errata's and references' anchors, index.html.
   which GitHub honours but MyST does not see, so every link `paper_errata.md#eN` would warn.  The
   transform below turns each such anchor into a docutils target with that id, so MyST resolves
   the links (and still warns about a link to an id that does not exist).
+- A notebook's code cells that check an erratum get the anchors its Evidence links name
+  (tools/errata.py's `cell_anchors`: a step's cells, the cells marked `# erratum EN`), so that
+  `derivations/05_error_dynamics.ipynb#e24` opens the page at the cell that checks E24.
 - Sphinx writes the front page as book/index.html; index.html sends the browser there.
 """
 from __future__ import annotations
 
 import ast
 import copy
+import importlib.util
 import pathlib
 import re
 
@@ -29,6 +33,37 @@ from sphinx.transforms import SphinxTransform
 from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+
+
+def _errata_tool():
+    """tools/errata.py, which names the cells an erratum's Evidence links (`cell_anchors`)."""
+    spec = importlib.util.spec_from_file_location("ddmr_errata_tool", REPO / "tools" / "errata.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+ERRATA_TOOL = _errata_tool()
+
+
+def release() -> tuple[str, str]:
+    """(version, date) of this release: pyproject.toml's version as the installed ddmr reports
+    it, and CITATION.cff's date-released (tests/test_citation.py holds the two files together)."""
+    import ddmr
+    import yaml
+
+    citation = yaml.safe_load((REPO / "CITATION.cff").read_text(encoding="utf-8"))
+    return ddmr.__version__, str(citation["date-released"])
+
+
+VERSION, RELEASE_DATE = release()
+
+
+def footer_html() -> str:
+    """The line every page of the book ends with, and every page of the PDFs carries."""
+    return f'<p class="ddmr-release">ddmr {VERSION}, released {RELEASE_DATE}</p>'
 
 #: The book's parts after the front page: (caption, toctree entries).  Entries are absolute
 #: docnames (the front page lives in book/); globs list their pages in name order; "Title <doc>"
@@ -92,6 +127,28 @@ class HtmlAnchorTargets(SphinxTransform):
             paragraph.replace_self(target)
 
 
+class CellAnchors(SphinxTransform):
+    """Give each notebook cell the anchors the reader put in its metadata (ANCHORS_KEY): the ids
+    on the cell's container, and a label for each, named `docname#id` so that a step name or an
+    erratum checked in several notebooks stays one label per page (MyST resolves a link
+    `notebook.ipynb#id` by the label's id in that page)."""
+
+    default_priority = 250
+
+    def apply(self, **kwargs):
+        for node in list(self.document.findall(nodes.container)):
+            for ident in node.get("cell_metadata", {}).get(ANCHORS_KEY, []):
+                if ident in self.document.ids:
+                    logger.warning("the anchor id %r is used twice", ident, location=node)
+                    continue
+                name = f"{self.env.docname}#{ident}"
+                node["ids"].append(ident)
+                node["names"].append(name)
+                self.document.ids[ident] = node
+                self.document.nameids[name] = ident
+                self.document.nametypes[name] = True
+
+
 def write_index_redirect(app, exception):
     """index.html: a local redirect to the front page (the folder's usual entry point)."""
     if exception is not None or app.builder.format != "html":
@@ -114,6 +171,8 @@ STEP_HEADER = re.compile(r"# (step|checks): ")
 SOLUTION_MARKER = re.compile(r"[ \t]*### (BEGIN|END) SOLUTION[ \t]*")
 #: The tags the cell conventions give a checks cell and a figure's caption cell.
 CHECKS_TAG, CAPTION_TAG = "checks", "caption"
+#: The key of a cell's metadata, in the reader's view only, that carries the cell's anchors.
+ANCHORS_KEY = "ddmr_anchors"
 #: myst-nb's tag for an input folded behind a toggle, and the toggle's words.
 FOLD_TAG = "hide-input"
 FOLD_PROMPTS = {"code_prompt_show": "Show the checks", "code_prompt_hide": "Hide the checks"}
@@ -134,12 +193,15 @@ def reader_source(source: str) -> str:
 
 
 def only_asserts(source: str) -> bool:
-    """True if the code is nothing but assert statements (and comments)."""
+    """True if the code is nothing but assert statements, and the imports they use (a checks
+    cell imports its helpers itself), with comments; at least one assert."""
     try:
         body = ast.parse(source).body
     except SyntaxError:  # IPython syntax (a magic, a shell escape): not a checks cell
         return False
-    return bool(body) and all(isinstance(statement, ast.Assert) for statement in body)
+    asserts = [s for s in body if isinstance(s, ast.Assert)]
+    return bool(asserts) and all(isinstance(s, (ast.Assert, ast.Import, ast.ImportFrom))
+                                 for s in body)
 
 
 def figure_images(cell) -> tuple[int, int]:
@@ -187,8 +249,11 @@ def reader_view(notebook):
     """The notebook as the book shows it, and the problems found: (new notebook, [messages]).
 
     - Code cells lose the step/checks header line and the solution markers (`reader_source`).
-    - A code cell tagged `checks`, or whose code is only asserts, is folded: its input behind a
-      toggle ("Show the checks"), its outputs shown.
+    - A code cell tagged `checks`, or whose code is only asserts (and the imports they use), is
+      folded: its input behind a toggle ("Show the checks"), its outputs shown.  The rule is the
+      same for every notebook, derivations, reproduce/ and extensions/ alike.
+    - A code cell an erratum's Evidence can link gets its anchors (`cell_anchors`) in its
+      metadata, under ANCHORS_KEY, for the transform CellAnchors.
     - A Markdown cell tagged `caption` directly after a code cell that displays one figure, or
       after a Markdown cell that is one image alone, becomes that figure's caption (so the page
       has a <figure> with a <figcaption>, its Markdown and math rendered) and is dropped as a
@@ -197,8 +262,11 @@ def reader_view(notebook):
     """
     notebook = copy.deepcopy(notebook)
     problems, cells = [], []
+    anchors = ERRATA_TOOL.cell_anchors(notebook.cells)
     for index, cell in enumerate(notebook.cells):
         tags = cell.get("metadata", {}).get("tags", [])
+        if index in anchors:
+            cell.metadata[ANCHORS_KEY] = anchors[index]
         if cell.cell_type == "code":
             cell.source = reader_source(cell.source)
             if CHECKS_TAG in tags or only_asserts(cell.source):
@@ -232,5 +300,6 @@ def setup(app):
     _APP = app
     app.connect("source-read", add_toctree)
     app.add_transform(HtmlAnchorTargets)
+    app.add_transform(CellAnchors)
     app.connect("build-finished", write_index_redirect)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

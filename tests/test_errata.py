@@ -42,30 +42,35 @@ def test_the_command_passes_on_the_real_file():
     assert result.returncode == 0, result.stderr
 
 
-def test_index_has_one_row_per_entry_with_its_key_flag():
-    rows = errata.index(ENTRIES).splitlines()[2:]
-    assert len(rows) == len(ENTRIES)
-    for entry, row in zip(ENTRIES, rows):
-        assert row.startswith(f"| [{entry['id']}](#{entry['anchor']}) |")
-        assert row.endswith("| key |") == (errata.impact_class(entry) in errata.KEY_IMPACTS)
+def test_index_has_one_row_per_entry_its_key_mark_first():
+    rows = errata.index(ENTRIES).splitlines()
+    assert rows[0].startswith("| key | entry |")
+    assert len(rows[2:]) == len(ENTRIES)
+    for entry, row in zip(ENTRIES, rows[2:]):
+        key = errata.impact_class(entry) in errata.KEY_IMPACTS
+        assert row.startswith(f"| {'**key**' if key else ''} | [{entry['id']}](#{entry['anchor']}) |")
 
 
-def test_the_format_section_documents_every_kind_and_impact_class():
-    fmt = errata.ERRATA.read_text().split("\n## Format\n")[1].split("\n## ")[0]
+def _format_section():
+    text = (ROOT / "CONTRIBUTING.md").read_text()
+    return text.split("\n## The errata's format\n")[1].split("\n## ")[0]
+
+
+def test_the_format_section_documents_every_kind_impact_class_and_field():
+    fmt = _format_section()
     for name in list(errata.KINDS) + list(errata.IMPACTS):
-        assert f"`{name}`" in fmt, f"the Format section does not define {name!r}"
+        assert f"`{name}`" in fmt, f"CONTRIBUTING's errata format does not define {name!r}"
+    for field in (*errata.FIELDS, errata.CITE_FIELD):
+        assert f"- **{field}**:" in fmt, f"CONTRIBUTING's errata format does not define {field!r}"
 
 
-def test_the_readme_counts_the_entries_and_names_the_key_ones():
-    glance = (ROOT / "README.md").read_text().split("\n## At a glance\n")[1].split("\n## ")[0]
-    bullet = glance.split("- **The errata.**")[1]
-    keys = [e["id"] for e in ENTRIES if errata.is_key(e)]
-    assert re.search(r"(\d+) entries", bullet).group(1) == str(len(ENTRIES))
-    assert f"{len(keys)} are key" in " ".join(bullet.split())
-    assert re.findall(r"\[(E\d+)\]\(paper_errata\.md#e\d+\)", bullet) == keys
+def test_the_errata_read_first_for_a_reader():
+    # the format is for those who write entries: the reader meets the citation, then the summary
+    headings = re.findall(r"^## (.+)$", errata.ERRATA.read_text(), re.MULTILINE)
+    assert headings == ["How to cite", "Summary", "Index", "Entries"], headings
 
 
-def test_e34_and_the_readme_quote_the_published_floquet_numbers():
+def test_e34_and_the_front_page_quote_the_published_floquet_numbers():
     # typed into prose once each: they must be what reproduce/01 wrote to key_numbers.json
     import json
 
@@ -76,9 +81,68 @@ def test_e34_and_the_readme_quote_the_published_floquet_numbers():
     e34 = " ".join(next(e for e in ENTRIES if e["id"] == "E34")["Corrected"].split())
     assert f"${mantissa}\\times 10^{{{int(power)}}}$" in e34, (mantissa, power)
     assert f"= {exponent:.3f}$" in e34, exponent
-    glance = " ".join((ROOT / "README.md").read_text().split("\n## At a glance\n")[1].split())
+    findings = " ".join((ROOT / "book" / "index.md").read_text().split())
     short, _ = f"{radius:.1e}".split("e")
-    assert f"spectral radius ${short}\\times 10^{{{int(power)}}}$" in glance, short
+    assert f"spectral radius ${short}\\times 10^{{{int(power)}}}$" in findings, short
+
+
+def test_each_entry_ends_with_its_citation_line():
+    cited = errata.release()
+    for entry in ENTRIES:
+        line = entry.get(errata.CITE_FIELD, "")
+        for part in (cited["title"], f"version {cited['version']}", cited["date"],
+                     f"entry {entry['id']}", f"`paper_errata.md#{entry['anchor']}`"):
+            assert part in line, f"{entry['id']}: its citation line lacks {part!r}"
+
+
+def test_a_new_version_makes_the_citation_lines_stale():
+    text = errata.ERRATA.read_text()
+    newer = {**errata.release(), "version": "9.9.9"}
+    assert errata.stale_blocks(text, newer) == ["citation", "citation lines or Evidence links"]
+    rewritten = errata.rewrite(text, newer)
+    assert errata.stale_blocks(rewritten, newer) == []
+    assert rewritten.count("version 9.9.9") == len(ENTRIES) + 1
+
+
+def test_write_points_an_evidence_link_at_its_cell():
+    text = errata.ERRATA.read_text()
+    moved = text.replace("(derivations/05_error_dynamics.ipynb#e24)", "(derivations/05_error_dynamics.ipynb#e2)")
+    assert moved != text and errata.stale_blocks(moved) == ["citation lines or Evidence links"]
+    assert errata.rewrite(moved) == text
+
+
+def _anchored_cells(path):
+    cells = __import__("json").loads((ROOT / path).read_text())["cells"]
+    return {anchor: cells[index] for index, anchors in errata.cell_anchors(cells).items()
+            for anchor in anchors}
+
+
+@pytest.mark.parametrize("entry", ENTRIES, ids=IDS)
+def test_every_evidence_item_links_the_cell_that_checks_it(entry):
+    for item, target in errata.evidence_links(entry):
+        assert target == errata.evidence_target(entry, item), \
+            f"{entry['id']}: {item} links {target}: run python tools/errata.py --write"
+        path, _, anchor = target.partition("#")
+        if not path.endswith(".ipynb"):
+            continue
+        cells = _anchored_cells(path)
+        assert anchor in cells, f"{entry['id']}: the book gives no cell of {path} the anchor {anchor!r}"
+        source = errata._source(cells[anchor])
+        step = item.partition("::")[2]
+        if step:
+            assert re.match(rf"# (step|checks): {step}\b", source), (entry["id"], anchor)
+        else:
+            assert entry["id"] in errata.MARKER.findall(source), (entry["id"], anchor)
+
+
+def test_cell_anchors_name_steps_checks_and_each_marked_cell():
+    cells = [{"cell_type": "code", "source": "# step: alpha | needs: beta\na = 1"},
+             {"cell_type": "code", "source": "# checks: alpha\n# erratum E2\nassert a == 1"},
+             {"cell_type": "markdown", "source": "# erratum E2"},
+             {"cell_type": "code", "source": ["# erratum E2\n", "# erratum E3\n", "assert 1\n"]},
+             {"cell_type": "code", "source": "# step: gamma\nassert 2"}]
+    assert errata.cell_anchors(cells) == {0: ["step-alpha"], 1: ["alpha-checks", "e2"],
+                                          3: ["e2-2", "e3"], 4: ["step-gamma"]}
 
 
 def test_e33_shows_the_change_from_v_r_to_its_derivative_at_a_glance():
@@ -163,8 +227,10 @@ def _entry(n, kind="typo", impact="none.", evidence="typographical", heading=Non
 
 def _file(*entries):
     entries = entries or (_entry(1, "substantive error", "changes results: it does.",
-                                 "`derivations/00_parameters.ipynb`"), _entry(2))
-    return ("# Errata\n\n## Format\n\nText.\n\n## Summary\n\n<!-- summary:start -->\n<!-- summary:end -->\n\n"
+                                 "[`derivations/00_parameters.ipynb`](derivations/00_parameters.ipynb#e1)"),
+                          _entry(2))
+    return ("# Errata\n\n## How to cite\n\n<!-- citation:start -->\n<!-- citation:end -->\n\n"
+            "## Summary\n\n<!-- summary:start -->\n<!-- summary:end -->\n\n"
             "## Index\n\n<!-- index:start -->\n<!-- index:end -->\n\n## Entries\n\n" + "\n".join(entries))
 
 
@@ -239,6 +305,16 @@ def test_an_impact_without_its_class_fails():
     assert errata.impact_class({"Impact": "nonesuch"}) == ""
 
 
+@pytest.mark.parametrize("evidence, what", [
+    ("`derivations/00_parameters.ipynb`", "must be a link to its file"),
+    ("[`derivations/00_parameters.ipynb`](derivations/01_kinematics_and_constraints.ipynb#e2)",
+     "not to its own file"),
+    ("[`derivations/00_parameters.ipynb`](derivations/00_parameters.ipynb)", "to no cell"),
+])
+def test_an_evidence_item_that_is_not_a_link_to_its_cell_fails(evidence, what):
+    _fails(_file(_entry(1), _entry(2, kind="missing step", evidence=evidence)), "E2: Evidence:", what)
+
+
 def test_an_entry_of_a_kind_that_needs_a_check_without_one_fails():
     _fails(_file(_entry(1), _entry(2, kind="unsupported claim")), "E2: a unsupported claim needs")
 
@@ -249,7 +325,8 @@ def test_a_conversion_artefact_without_its_reason_fails():
     errata.parse(_file(_entry(1), _entry(2, kind="likely conversion artefact", evidence=reason)))
 
 
-@pytest.mark.parametrize("marker", ["<!-- summary:start -->\n", "<!-- summary:end -->",
+@pytest.mark.parametrize("marker", ["<!-- citation:start -->\n", "<!-- summary:start -->\n",
+                                    "<!-- summary:end -->",
                                     "<!-- index:start -->\n", "<!-- index:end -->"])
 def test_a_missing_block_marker_fails_the_command_and_writes_nothing(tmp_path, marker, capsys):
     path = tmp_path / "errata.md"
@@ -273,8 +350,12 @@ def test_a_stale_block_fails_the_check_and_write_makes_it_current(tmp_path):
     assert errata.main(["--file", str(path)]) == 1
     assert errata.main(["--file", str(path), "--write"]) == 0
     assert errata.main(["--file", str(path)]) == 0
-    assert "| [E1](#e1) | Sec. 1 | a thing printed wrong | substantive error | changes results | key |" \
-        in path.read_text()
+    written = path.read_text()
+    assert "| **key** | [E1](#e1) | Sec. 1: a thing printed wrong | substantive error | changes results |" \
+        in written
+    assert "- **Cite as**: The ddmr project contributors, Errata to " in written
+    assert f"version {errata.release()['version']}, {errata.release()['date']}, entry E2, " \
+        "\"Sec. 2: a thing printed wrong\", `paper_errata.md#e2`." in written
 
 
 def test_the_command_fails_on_its_own_naming_the_entry(tmp_path):

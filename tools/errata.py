@@ -1,15 +1,20 @@
-"""Parse paper_errata.md, check every entry, and write its summary and index blocks.
+"""Parse paper_errata.md, check every entry, and write what is generated in it.
 
-Usage: python tools/errata.py [--file PATH]          check the file; fail if a block is stale
-       python tools/errata.py [--file PATH] --write  check the file, then rewrite both blocks
+Usage: python tools/errata.py [--file PATH]          check the file; fail if anything generated is stale
+       python tools/errata.py [--file PATH] --write  check the file, then rewrite what is generated
+
+Generated: the "How to cite", summary and index blocks, each entry's last field, its citation
+line (Cite as), from the entries and CITATION.cff (the errata's title and authors, the version
+and the release date), and the target of each Evidence link (the cell that checks the entry).
 
 The check fails, with a message that names the entry, on: a heading that is not
 `### En. <where>: <summary>` under its anchor `<a id="en"></a>`; a duplicate or out-of-order
 ID; a missing, repeated or unknown field; a line that belongs to no field, or a continuation line
 that Markdown would read as a list item of its own; a kind not in KINDS;
 an Impact that does not begin with a class of IMPACTS; a conversion artefact that gives no
-reason; mathematics that is not typeset or would not render (see _check_math); and a missing or
-repeated block marker.  Exit status 1 on any of them.
+reason; an Evidence item that is not a link to its file; mathematics that is not typeset or would
+not render (see _check_math); and a missing or repeated block marker.  Exit status 1 on any of
+them.  CONTRIBUTING.md ("The errata's format") says the same for the people who write entries.
 """
 from __future__ import annotations
 
@@ -26,9 +31,11 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 ERRATA = ROOT / "paper_errata.md"
 
 FIELDS = ("Where", "As printed", "Corrected", "Kind", "Evidence", "Impact")
+#: The entry's last field, written by --write (never by hand): its ready citation line.
+CITE_FIELD = "Cite as"
 
 #: The kinds, in the order the summary lists them (the most consequential first), with what each
-#: means; paper_errata.md's Format section says the same in prose.
+#: means; CONTRIBUTING.md's "The errata's format" says the same in prose.
 KINDS = {
     "substantive error": "a printed equation or statement that is wrong and is not a slip of the pen",
     "unsupported claim": "a claim the paper's argument or results do not establish as stated",
@@ -57,7 +64,8 @@ ANCHOR = re.compile(r'<a id="([^"]*)"></a>$')
 HEADING = re.compile(r"### (E[1-9]\d*)\. (\S[^:]*?): (\S.*)$")
 FIELD_START = re.compile(r"- \*\*(.+?)\*\*:(?: (.*))?$")
 LIST_ITEM = re.compile(r"\s+([-+*]|\d+[.)])(\s|$)")
-BLOCKS = ("summary", "index")
+BLOCKS = ("citation", "summary", "index")
+CITATION = ROOT / "CITATION.cff"
 
 
 class ErrataError(ValueError):
@@ -93,7 +101,7 @@ def _parse_fields(ident: str, lines: list[str], problems: list[str]) -> dict:
         start = FIELD_START.match(line)
         if start:
             current = start.group(1)
-            if current not in FIELDS:
+            if current not in FIELDS and current != CITE_FIELD:
                 problems.append(f"{ident}: unknown field {current!r} (fields: {', '.join(FIELDS)})")
             elif current in fields:
                 problems.append(f"{ident}: the field {current!r} appears twice")
@@ -143,6 +151,15 @@ def _check_entry(entry: dict, problems: list[str]) -> None:
         problems.append(f"{ident}: Evidence names no check and does not say 'typographical'")
     if kind in NEEDS_CHECK and evidence and not evidence_items(entry):
         problems.append(f"{ident}: a {kind} needs an executable check in its Evidence")
+    for item, target in evidence_links(entry):
+        if target is None:
+            problems.append(f"{ident}: Evidence: `{item}` must be a link to its file, "
+                            f"[`{item}`]({item.split('::')[0]}#ANCHOR) (the cell that checks it)")
+        elif target.split("#")[0] != item.split("::")[0]:
+            problems.append(f"{ident}: Evidence: `{item}` links to {target}, not to its own file")
+        elif item.split("::")[0].endswith(".ipynb") and "#" not in target:
+            problems.append(f"{ident}: Evidence: `{item}` links to its notebook but to no cell "
+                            "(add the cell's anchor, #eN or #STEP-checks)")
     if kind == "likely conversion artefact" and len(evidence.removeprefix("typographical")) < 20:
         problems.append(f"{ident}: a likely conversion artefact must say in Evidence why the "
                         "conversion, not the authors, is the likely cause")
@@ -178,6 +195,16 @@ def evidence_items(entry: dict) -> list[str]:
     return re.findall(r"`([^`]+)`", entry.get("Evidence", ""))
 
 
+#: An Evidence item as a link: [`derivations/05_error_dynamics.ipynb`](derivations/05_error_dynamics.ipynb#e24).
+EVIDENCE_LINK = re.compile(r"\[`([^`]+)`\]\(([^)\s]+)\)")
+
+
+def evidence_links(entry: dict) -> list[tuple[str, str | None]]:
+    """(item, link target or None) for each backticked check of the Evidence field."""
+    linked = dict(EVIDENCE_LINK.findall(entry.get("Evidence", "")))
+    return [(item, linked.get(item)) for item in evidence_items(entry)]
+
+
 def notebook_markers(path: pathlib.Path) -> list[tuple[str, str]]:
     """(marker id, cell source) for each code cell of a notebook that carries a marker."""
     cells = json.loads(path.read_text())["cells"]
@@ -185,7 +212,7 @@ def notebook_markers(path: pathlib.Path) -> list[tuple[str, str]]:
     for cell in cells:
         if cell["cell_type"] != "code":
             continue
-        source = "".join(cell["source"])
+        source = _source(cell)
         for ident in MARKER.findall(source):
             found.append((ident, source))
     return found
@@ -261,16 +288,63 @@ def _check_math(entry: dict, problems: list[str]) -> None:
                                 f"({CHANGE_MARK}...}})")
 
 
+#: The first line of a derivation step's cells: `# step: NAME` (with `| needs: ...` or not) or
+#: `# checks: NAME`.
+STEP_LINE = re.compile(r"# (step|checks): ([\w-]+)(?: \|.*)?\s*$")
+
+
+def _source(cell) -> str:
+    source = cell.get("source", "")
+    return source if isinstance(source, str) else "".join(source)
+
+
 def notebook_steps(path: pathlib.Path) -> dict[str, str]:
     """{step name: the sources of its cells}: a code cell whose first line is `# step: NAME` (with
     `| needs: ...` or not) or `# checks: NAME` belongs to step NAME."""
     steps: dict[str, str] = {}
     for cell in json.loads(path.read_text())["cells"]:
-        source = "".join(cell["source"]) if cell["cell_type"] == "code" else ""
-        head = re.match(r"# (?:step|checks): ([\w-]+)(?: \|.*)?\s*$", source.split("\n", 1)[0])
+        source = _source(cell) if cell["cell_type"] == "code" else ""
+        head = STEP_LINE.match(source.split("\n", 1)[0])
         if head:
-            steps[head.group(1)] = steps.get(head.group(1), "") + source + "\n"
+            steps[head.group(2)] = steps.get(head.group(2), "") + source + "\n"
     return steps
+
+
+def cell_anchors(cells) -> dict[int, list[str]]:
+    """{cell index: its anchors}: the ids the book gives a notebook's code cells, so that an
+    Evidence item links the cell that checks the entry.  A step's answer cell is step-NAME (a
+    heading's anchor may be NAME), its checks cell NAME-checks (the cell id the convention gives
+    it); the first cell marked `# erratum EN` is eN, later ones eN-2, eN-3, ...
+    `cells` are a notebook's cells (dicts, as in the .ipynb file, or nbformat's nodes)."""
+    anchors: dict[int, list[str]] = {}
+    marked = collections.Counter()
+    for index, cell in enumerate(cells):
+        if cell["cell_type"] != "code":
+            continue
+        source = _source(cell)
+        head = STEP_LINE.match(source.split("\n", 1)[0])
+        if head:
+            kind, name = head.groups()
+            anchor = f"step-{name}" if kind == "step" else f"{name}-checks"
+            anchors.setdefault(index, []).append(anchor)
+        for ident in dict.fromkeys(MARKER.findall(source)):
+            marked[ident] += 1
+            count = marked[ident]
+            anchors.setdefault(index, []).append(ident.lower() + (f"-{count}" if count > 1 else ""))
+    return anchors
+
+
+def evidence_target(entry: dict, item: str) -> str:
+    """Where an Evidence item links: a step to its checks cell (or to its one cell), a notebook to
+    its first cell marked for the entry, a test to its file."""
+    path, _, step = item.partition("::")
+    if not path.endswith(".ipynb"):
+        return path
+    if not step:
+        return f"{path}#{entry['anchor']}"
+    cells = json.loads((ROOT / path).read_text())["cells"]
+    names = {a for anchors in cell_anchors(cells).values() for a in anchors}
+    return f"{path}#{step}-checks" if f"{step}-checks" in names else f"{path}#step-{step}"
 
 
 def all_notebooks() -> list[pathlib.Path]:
@@ -312,16 +386,93 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
+#: The mark of a key entry in the index's first column.
+KEY_MARK = "**key**"
+
+
 def index(entries: list[dict]) -> str:
-    lines = ["| entry | where | summary | kind | impact | key |", "| --- | --- | --- | --- | --- | --- |"]
+    """One row per entry, the key mark first (on a phone the first columns are the ones seen)."""
+    lines = ["| key | entry | where: what | kind | impact |", "| --- | --- | --- | --- | --- |"]
     for e in entries:
-        lines.append(f"| {_link(e)} | {_cell(e['where_short'])} | {_cell(e['summary'])} | {e['Kind']} "
-                     f"| {impact_class(e)} | {'key' if is_key(e) else ''} |")
+        lines.append(f"| {KEY_MARK if is_key(e) else ''} | {_link(e)} | "
+                     f"{_cell(e['where_short'])}: {_cell(e['summary'])} | {e['Kind']} "
+                     f"| {impact_class(e)} |")
     return "\n".join(lines) + "\n"
 
 
-def generated_blocks(entries: list[dict]) -> dict[str, str]:
-    return {"summary": summary(entries), "index": index(entries)}
+# --- how to cite: the errata as a whole, and each entry ---------------------------------------
+
+def release(path: pathlib.Path = CITATION) -> dict:
+    """What a citation of the errata names, from CITATION.cff: {"authors", "title", "version",
+    "date"} (the version is pyproject.toml's: tests/test_citation.py holds the two together)."""
+    import yaml
+
+    cff = yaml.safe_load(path.read_text(encoding="utf-8"))
+    errata = cff["preferred-citation"]
+    authors = ", ".join(a.get("name") or f"{a['given-names']} {a['family-names']}"
+                        for a in errata["authors"])
+    return {"authors": authors, "title": " ".join(errata["title"].split()),
+            "version": str(errata["version"]), "date": str(errata["date-released"])}
+
+
+def cite_line(entry: dict, cited: dict) -> str:
+    """The entry's ready citation line: the errata's authors and title, the version and the date,
+    the entry (number and heading) and its anchor."""
+    title = entry["title"].replace('"', "'")  # a quotation inside the quoted heading
+    return (f"{cited['authors']}, {cited['title']}, version {cited['version']}, {cited['date']}, "
+            f"entry {entry['id']}, \"{title}\", `paper_errata.md#{entry['anchor']}`.")
+
+
+def citation(cited: dict) -> str:
+    """The "How to cite" block: the errata as a whole."""
+    return (f"{cited['authors']}, *{cited['title']}*, version {cited['version']}, {cited['date']} "
+            "(`paper_errata.md` in the repository `ddmr`; printed by `make pdf` as "
+            "`_build/pdf/errata.pdf`).\n\n"
+            "To cite one correction, cite the entry by its number, which never changes meaning, "
+            "with the version and the date: each entry ends with its own citation line (Cite as).\n")
+
+
+def generated_blocks(entries: list[dict], cited: dict) -> dict[str, str]:
+    return {"citation": citation(cited), "summary": summary(entries), "index": index(entries)}
+
+
+def _relinked(line: str, entry: dict) -> str:
+    """An Evidence line with each item's link pointing where evidence_target says."""
+    return EVIDENCE_LINK.sub(lambda m: f"[`{m[1]}`]({evidence_target(entry, m[1])})", line)
+
+
+def _with_generated_fields(text: str, entries: list[dict], cited: dict) -> str:
+    """The text with each entry's Cite as field (its last) written anew from `cited`, and its
+    Evidence links pointing at the cells that check it."""
+    head, body = text.split("\n## Entries\n")
+    blocks, block = [], []
+    for line in body.split("\n"):
+        if line.startswith("<a id=") and block:
+            blocks.append(block)
+            block = []
+        block.append(line)
+    blocks.append(block)
+    lines_by_id = {e["anchor"]: cite_line(e, cited) for e in entries}
+    out = [blocks[0]] if not blocks[0][0].startswith("<a id=") else []
+    for block in blocks[len(out):]:
+        anchor = ANCHOR.match(block[0]).group(1)
+        kept, skipping, evidence = [], False, False
+        for line in block:
+            if line.startswith(f"- **{CITE_FIELD}**:"):
+                skipping = True
+                continue
+            if skipping and line.startswith("  ") and line.strip():
+                continue
+            skipping = False
+            if line.startswith("- **"):
+                evidence = line.startswith("- **Evidence**:")
+            kept.append(_relinked(line, {"anchor": anchor}) if evidence else line)
+        end = len(kept)
+        while end and not kept[end - 1].strip():
+            end -= 1
+        kept[end:end] = [f"- **{CITE_FIELD}**: {lines_by_id[anchor]}"]
+        out.append(kept)
+    return head + "\n## Entries\n" + "\n".join("\n".join(b) for b in out)
 
 
 def _block(text: str, name: str) -> re.Match:
@@ -332,19 +483,27 @@ def _block(text: str, name: str) -> re.Match:
     return found[0]
 
 
-def stale_blocks(text: str) -> list[str]:
-    """The names of the generated blocks whose text differs from what the entries give."""
-    blocks = generated_blocks(parse(text))
-    return [name for name in BLOCKS if _block(text, name).group(2) != blocks[name]]
+def stale_blocks(text: str, cited: dict | None = None) -> list[str]:
+    """The names of the generated parts whose text differs from what the entries and
+    CITATION.cff give: blocks, and "citation lines or Evidence links" for the entries' fields."""
+    cited = release() if cited is None else cited
+    entries = parse(text)
+    blocks = generated_blocks(entries, cited)
+    stale = [name for name in BLOCKS if _block(text, name).group(2) != blocks[name]]
+    if _with_generated_fields(text, entries, cited) != text:
+        stale.append("citation lines or Evidence links")
+    return stale
 
 
-def rewrite(text: str) -> str:
-    """The file's text with both generated blocks made current."""
-    blocks = generated_blocks(parse(text))
+def rewrite(text: str, cited: dict | None = None) -> str:
+    """The file's text with every generated part made current."""
+    cited = release() if cited is None else cited
+    entries = parse(text)
+    blocks = generated_blocks(entries, cited)
     for name in BLOCKS:
         _block(text, name)
         text = block_pattern(name).sub(lambda m: m.group(1) + blocks[name] + m.group(3), text)
-    return text
+    return _with_generated_fields(text, entries, cited)
 
 
 def _fail(path: pathlib.Path, why: str) -> int:
@@ -355,7 +514,8 @@ def _fail(path: pathlib.Path, why: str) -> int:
 def main(argv) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--file", type=pathlib.Path, default=ERRATA)
-    parser.add_argument("--write", action="store_true", help="rewrite the summary and index blocks")
+    parser.add_argument("--write", action="store_true",
+                        help="rewrite the generated parts (blocks, citation lines, Evidence links)")
     args = parser.parse_args(argv)
     try:
         text = args.file.read_text(encoding="utf-8")
@@ -376,17 +536,17 @@ def main(argv) -> int:
                         tmp.write_text(new, encoding="utf-8")
                 except OSError as error:
                     return _fail(args.file, f"cannot be written ({error.strerror})")
-            print(f"{args.file.name}: {len(parse(new))} entries; summary and index written")
+            print(f"{args.file.name}: {len(parse(new))} entries; generated parts written")
             return 0
         stale = stale_blocks(text)
     except ErrataError as error:
         print(f"{args.file.name}: {error}".replace("\n", f"\n{args.file.name}: "), file=sys.stderr)
         return 1
     if stale:
-        print(f"{args.file.name}: the {' and '.join(stale)} block(s) are stale: run "
+        print(f"{args.file.name}: stale ({', '.join(stale)}): run "
               "python tools/errata.py --write", file=sys.stderr)
         return 1
-    print(f"{args.file.name}: {len(parse(text))} entries; summary and index current")
+    print(f"{args.file.name}: {len(parse(text))} entries; generated parts current")
     return 0
 
 

@@ -86,7 +86,7 @@ def derivation():
         markdown("# 01 · Steps"),
         code(STEP, tags=["step"], outputs=[stream("2\n")]),
         code(CHECKS, tags=["checks"]),
-        code("# the same, untagged\nassert x == 2\n\n# and again\nassert x == 2"),
+        code("# the same, untagged\n# erratum E1\nassert x == 2\n\n# and again\nassert x == 2"),
         code("y = x\nassert y == 2"),
         code(INDENTED, tags=["step"]),
     )
@@ -138,6 +138,8 @@ def test_checks_and_assert_only_cells_are_folded_and_nothing_else():
     ("x = 1\nassert x", False),
     ("for a in b:\n    assert a", False),
     ("%time assert a", False),
+    ("from ddmr.calculus import is_zero\nimport sympy as sp\nassert is_zero(sp.S(0))", True),
+    ("import sympy as sp", False),
 ])
 def test_only_asserts(source, expected):
     assert ddmr_book.only_asserts(source) is expected
@@ -184,7 +186,12 @@ def test_the_notebook_given_is_not_changed():
 
 # --- in a Sphinx build with the book's configuration ------------------------------------------
 
-STUBS = {"README.md": "# The README\n", "paper_errata.md": "# Errata\n",
+#: Links into the cells an erratum's Evidence names: a step's checks cell, a step's answer cell in
+#: another page that has a step of the same name, a cell marked for an erratum.
+EVIDENCE = ("[`checks`](derivations/01_steps.ipynb#positions-checks), "
+            "[`again`](extensions/01_more.ipynb#step-positions), "
+            "[`marked`](derivations/01_steps.ipynb#e1)")
+STUBS = {"README.md": "# The README\n", "paper_errata.md": f"# Errata\n\n{EVIDENCE}\n",
          "benchmarks/README.md": "# Benchmarks\n", "book/notation.md": "# Notation\n",
          "book/references.md": "# References\n", "book/index.md": "# A tiny book\n",
          "book/api.md": "# API reference\n",
@@ -208,7 +215,8 @@ def tiny_book(tmp_path_factory):
     (src / "figures/small.png").write_bytes(base64.b64decode(PNG))
     (src / "extensions").mkdir()
     (src / "extensions/01_more.ipynb").write_text(
-        nbformat.writes(notebook(markdown("# 01 · More"))), "utf-8")
+        nbformat.writes(notebook(markdown("# 01 · More"), code("# step: positions\nz = 1"))),
+        "utf-8")
     before = {p: p.read_bytes() for p in src.rglob("*.ipynb")}
     out, warnings = src / "_build/html", io.StringIO()
     app = Sphinx(str(src), str(REPO / "book"), str(out), str(src / "_build/doctrees"), "html",
@@ -244,6 +252,15 @@ def test_the_page_has_no_scaffolding_and_folds_the_checks(tiny_book):
     folded = [bool(c.select_one("details.hide")) for c in cells]
     assert folded == [False, True, True, False, False]
     assert "Show the checks" in cells[1].select_one("details.hide summary").get_text()
+
+
+def test_the_cells_evidence_links_name_carry_their_anchors(tiny_book):
+    out, _, _ = tiny_book
+    cells = soup(out, "derivations/01_steps.html").select("div.cell")
+    assert [c.get("id") for c in cells] == ["step-positions", "positions-checks", "e1", None, "step-helper"]
+    links = [a["href"] for a in soup(out, "paper_errata.html").select("article a.reference.internal")]
+    assert links == ["derivations/01_steps.html#positions-checks",
+                     "extensions/01_more.html#step-positions", "derivations/01_steps.html#e1"], links
 
 
 def test_the_caption_is_a_figcaption_of_the_figure(tiny_book):
