@@ -32,8 +32,8 @@ autodoc_default_options = {"members": True, "ignore-module-all": True}
 # Only these sources are pages; the toctree of them is added by ddmr_book (globs, name order).
 # derivations/*.md: the index of derivation steps (derivations/steps.md), when the course tools
 # have written it.  book/tests/ is not a page.
-include_patterns = ["book/*.md", "book/api/*.md", "README.md", "paper_errata.md",
-                    "benchmarks/README.md", "derivations/*.md", "derivations/*.ipynb",
+include_patterns = ["book/*.md", "book/api/*.md", "README.md", "CONTRIBUTING.md", "CHANGELOG.md",
+                    "paper_errata.md", "benchmarks/README.md", "derivations/*.md", "derivations/*.ipynb",
                     "reproduce/*.ipynb", "extensions/*.ipynb"]
 exclude_patterns = ["_build", ".venv", "**/.ipynb_checkpoints"]
 

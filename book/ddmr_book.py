@@ -71,11 +71,14 @@ def footer_html() -> str:
 PARTS = (
     ("Reading aids", ["/book/notation", "/book/references"]),
     ("Derivations: Secs. II-IV", ["/derivations/*"]),
-    ("Reproduction: Sec. V", ["/reproduce/*"]),
-    ("Beyond the paper", ["/extensions/*"]),
+    ("Reproduction: Sec. V", ["/book/results", "/reproduce/*"]),
+    ("Beyond the paper", ["/book/beyond", "/extensions/*", "/book/contact_physics"]),
     ("Errata", ["Errata to the paper </paper_errata>"]),
-    ("For maintainers", ["The repository's README </README>", "Benchmarks </benchmarks/README>",
-                         "API reference </book/api>"]),
+    ("Using it", ["/book/course", "/book/every_machine", "/book/performance",
+                  "/book/errors_and_limits"]),
+    ("API reference", ["The library ddmr </book/api>"]),
+    ("For maintainers", ["The repository's README </README>", "Contributing </CONTRIBUTING>",
+                         "Changelog </CHANGELOG>", "Benchmarks </benchmarks/README>"]),
 )
 
 # An empty anchor element, the only raw HTML this transform rewrites: <a id="e33"></a>.

@@ -98,6 +98,20 @@ def _substance(entry):
             for name, value in entry.items() if name not in ("line", "Cite as")}
 
 
+def _linked(text):
+    """0.1.0's errata named their evidence in code font, with no link: each item made a link to
+    its own file, as the parser now demands (the substance compares the items' text)."""
+    lines, evidence = [], False
+    for line in text.split("\n"):
+        if line.startswith("- **"):
+            evidence = line.startswith("- **Evidence**:")
+        if evidence:
+            line = re.sub(r"(?<!\[)`([^`]+)`(?!\])",
+                          lambda m: f"[`{m[1]}`]({m[1].split('::')[0]}#cell)", line)
+        lines.append(line)
+    return "\n".join(lines)
+
+
 def _changelog_ids(text, what):
     section = text.split("\n## [", 2)[1]
     line = re.search(rf"^- Errata {what} since 0\.1\.0: (.*)$", section, re.MULTILINE)
@@ -111,7 +125,7 @@ def test_the_changelog_names_every_erratum_added_or_changed_since_0_1_0():
     if shown.returncode != 0:
         pytest.skip(f"needs the history back to 0.1.0's commit {RELEASE_0_1_0} (a full clone)")
     errata = _errata_tool()
-    before = {e["id"]: _substance(e) for e in errata.parse(shown.stdout)}
+    before = {e["id"]: _substance(e) for e in errata.parse(_linked(shown.stdout))}
     now = {e["id"]: _substance(e) for e in errata.parse()}
     changelog = (ROOT / "CHANGELOG.md").read_text()
     added = [i for i in now if i not in before]

@@ -1,18 +1,18 @@
-"""The README's Results section shows the generated tables verbatim and links the figures."""
+"""The book's results page shows the generated tables verbatim and links the figures."""
 import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 def _results():
-    readme = (ROOT / "README.md").read_text()
-    return readme.split("## Results", 1)[1].split("\n## ", 1)[0]
+    # verbatim, not included, so that the page reads the same on GitHub as in the book
+    return (ROOT / "book" / "results.md").read_text()
 
 
 def test_readme_contains_the_tables():
     for name in ("paper_vs_reproduction.md", "readings_vs_quotes.md"):
         table = (ROOT / "figures" / name).read_text()
-        assert table.strip() in _results(), f"copy figures/{name} into README's Results"
+        assert table.strip() in _results(), f"copy figures/{name} into book/results.md"
 
 
 def test_table_has_a_row_per_quote_and_shape():
@@ -26,4 +26,4 @@ def test_readme_links_the_figures():
     results = _results()
     for n, name in enumerate(("path", "coordinates", "linear_velocity", "angular_velocity",
                               "control_input", "wheel_torques", "tracking_errors"), start=3):
-        assert f"figures/fig{n}_{name}.svg" in results
+        assert f"../figures/fig{n}_{name}.svg" in results

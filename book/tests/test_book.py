@@ -51,11 +51,14 @@ def latex_outputs(notebook: str) -> int:
 
 #: The readers' front page, and the pages written for the book.
 FRONT = "book/index.html"
-BOOK_PAGES = (FRONT, "book/notation.html", "book/references.html")
+BOOK_PAGES = (FRONT, "book/notation.html", "book/references.html", "book/results.html",
+              "book/beyond.html", "book/contact_physics.html", "book/course.html",
+              "book/every_machine.html", "book/performance.html", "book/errors_and_limits.html")
 
 
 def test_the_site_has_the_pages_it_should():
-    expected = {"README.html", "index.html", "paper_errata.html", *BOOK_PAGES} \
+    expected = {"README.html", "CONTRIBUTING.html", "CHANGELOG.html", "index.html",
+                "paper_errata.html", *BOOK_PAGES} \
         | {page_of(n) for n in NOTEBOOKS}
     missing = sorted(expected - set(PAGES))
     assert not missing, f"pages missing from the book: {missing}"
