@@ -300,3 +300,43 @@ def test_in_the_browser_the_caption_math_is_typeset(tiny_book, page):
     assert typeset == 4
     cells = page.eval_on_selector_all("table mjx-container", "e => e.length")
     assert cells == 1
+
+
+# --- the real notebooks: every assert folded, in every folder ---------------------------------
+
+NOTEBOOKS = sorted(p.relative_to(REPO).as_posix() for folder in ("derivations", "reproduce", "extensions")
+                   for p in (REPO / folder).glob("*.ipynb"))
+#: Notebooks that still show asserts: cells that assert and also compute, which the splitting of
+#: mixed cells (into a checks cell of their own, tagged `checks` or of asserts and imports only)
+#: removes.  Each is an expected failure, and a strict one: once its notebook shows no assert, the
+#: test fails until its name is removed here, so the list only shrinks.
+ASSERTS_STILL_SHOWN = set(NOTEBOOKS)
+
+
+def shown_asserts(notebook) -> int:
+    """How many assert statements the reader leaves in view (in cells it does not fold)."""
+    import ast
+
+    view, _ = ddmr_book.reader_view(notebook)
+    count = 0
+    for cell in view.cells:
+        if cell.cell_type != "code" or ddmr_book.FOLD_TAG in cell.metadata.get("tags", []):
+            continue
+        try:
+            count += sum(isinstance(node, ast.Assert) for node in ast.walk(ast.parse(cell.source)))
+        except SyntaxError:
+            continue
+    return count
+
+
+def test_shown_asserts_counts_what_the_reader_leaves_in_view():
+    assert shown_asserts(derivation()) == 1  # "y = x; assert y == 2": it computes, so it shows
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS)
+def test_every_assert_is_folded(path):
+    shown = shown_asserts(nbformat.read(REPO / path, as_version=4))
+    if path in ASSERTS_STILL_SHOWN:
+        assert shown, f"{path} shows no assert any more: remove it from ASSERTS_STILL_SHOWN"
+        pytest.xfail(f"{path} shows {shown} asserts in cells that also compute")
+    assert shown == 0, f"{path} shows {shown} asserts outside its folded checks"
