@@ -1,5 +1,5 @@
-# The two commands of the README: `make reproduce` and `make test`; and the book: `make book`,
-# `make test-book`.
+# The two commands of the README: `make reproduce` and `make test`; the book: `make book`,
+# `make test-book`; its PDF edition: `make pdf`, `make test-pdf`.
 # Both build .venv from environment.txt when it is missing or older than it.
 PYTHON ?= python3
 VENV := .venv
@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test test-unit bench book test-book mutate exercises course format clean-venv python-version
+.PHONY: reproduce test test-unit bench book test-book pdf test-pdf mutate exercises course format clean-venv python-version
 
 # The interpreter is checked first, in one line: the floor is pyproject's requires-python (the pin
 # that needs it is soupsieve==4.1.4: Python >= 3.11.5; Debian bookworm's 3.11.2 cannot install it).
@@ -69,10 +69,30 @@ book: $(STAMP)
 
 # The book in a real browser: Playwright (PyPI) driving Debian's Chromium (about 2 minutes).
 CHROMIUM ?= $(shell command -v chromium || echo /usr/bin/chromium)
-test-book: book
-	@test -x "$(CHROMIUM)" || { echo "make test-book needs Chromium: install Debian's package" \
+CHECK_CHROMIUM = @test -x "$(CHROMIUM)" || { echo "make $@ needs Chromium: install Debian's package" \
 		"'chromium' (apt-get install -y chromium), or set CHROMIUM=/path/to/chromium" >&2; exit 1; }
-	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q book/tests
+test-book: book
+	$(CHECK_CHROMIUM)
+	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q book/tests --ignore=book/tests/test_pdf.py
+
+# The PDF edition in _build/pdf/: the errata as a standalone report (errata.pdf) and the whole
+# book (book.pdf), printed by Chromium from the book's own pages once MathJax has typeset them
+# (book/pdf.py; CONTRIBUTING.md says why this route).  The book in one page comes from Sphinx's
+# singlehtml builder, from scratch, every warning an error.  Offline: nothing is fetched.
+SINGLE_OUT := _build/singlehtml
+pdf: book
+	rm -rf $(SINGLE_OUT) _build/doctrees-single _build/pdf
+	$(PY) -m sphinx -b singlehtml -c book -d _build/doctrees-single -W --keep-going -q . $(SINGLE_OUT)
+	$(CHECK_CHROMIUM)
+	$(PY) book/pdf.py --html $(BOOK_OUT) --single $(SINGLE_OUT) --out _build/pdf
+
+# The PDFs read back by poppler's pdftotext, pdfimages and pdftoppm (Debian's poppler-utils) and
+# pypdf: every erratum, the version and the date on every page, no raw TeX in the prose, every
+# figure, the outline; the pages with the most mathematics rendered to _build/pdf/pages/.
+test-pdf: pdf
+	@command -v pdftotext >/dev/null || { echo "make test-pdf needs pdftotext: install Debian's" \
+		"package 'poppler-utils' (apt-get install -y poppler-utils)" >&2; exit 1; }
+	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q -p no:nbval book/tests/test_pdf.py
 
 # Mutation testing of the derivations: each mutation of ddmr or of a printed equation,
 # in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).

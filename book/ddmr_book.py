@@ -76,9 +76,11 @@ PARTS = (
     ("Errata", ["Errata to the paper </paper_errata>"]),
     ("Using it", ["/book/course", "/book/every_machine", "/book/performance",
                   "/book/errors_and_limits"]),
-    ("API reference", ["The library ddmr </book/api>"]),
     ("For maintainers", ["The repository's README </README>", "Contributing </CONTRIBUTING>",
                          "Changelog </CHANGELOG>", "Benchmarks </benchmarks/README>"]),
+    # last, so that the printed book ends with the reference (book/tests/test_pdf.py reads its
+    # pages as code, as test_book.py reads the API pages)
+    ("API reference", ["The library ddmr </book/api>"]),
 )
 
 # An empty anchor element, the only raw HTML this transform rewrites: <a id="e33"></a>.
