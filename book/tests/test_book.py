@@ -106,6 +106,41 @@ def test_every_image_has_a_size(records, name):
         assert image["shown"] is None or image["shown"] > 0, f"image drawn 0 wide: {image['src']}"
 
 
+def _release():
+    """The version as pyproject.toml states it and the date as CITATION.cff does (read here, not
+    from the book's extension, which the footer comes from)."""
+    import tomllib
+
+    import yaml
+
+    version = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["version"]
+    date = yaml.safe_load((REPO / "CITATION.cff").read_text())["date-released"]
+    return version, str(date)
+
+
+@pytest.mark.parametrize("name", [p for p in PAGES if p != "index.html"])
+def test_every_page_shows_the_release_in_its_footer(records, name):
+    version, date = _release()
+    assert f"ddmr {version}, released {date}" in records[name].text
+
+
+_INDEX_AT = """() => {
+  const table = document.querySelector('#index table');
+  const box = table.closest('.pst-scrollable-table-container') || table.parentElement;
+  return {header: [...table.querySelectorAll('thead th')].map(th => th.textContent.trim()),
+          width: table.scrollWidth, room: box.clientWidth,
+          screen: document.documentElement.clientWidth};
+}"""
+
+
+def test_the_errata_index_fits_a_phone_with_the_key_column_first(page):
+    page.set_viewport_size({"width": NARROW, "height": 900})
+    open_page(page, (SITE / "paper_errata.html").as_uri())
+    index = page.evaluate(_INDEX_AT)
+    assert index["header"][0] == "key", index["header"]
+    assert index["width"] <= index["room"] + 1 <= index["screen"] + 1, index
+
+
 def test_the_front_page_shows_the_animation(records):
     sources = [urllib.parse.unquote(i["src"]) for i in records[FRONT].images]
     assert any(s.endswith(".gif") for s in sources), sources
@@ -204,6 +239,12 @@ SCREENSHOTS = {
     "errata_e33": ("paper_errata.html#e33", None, WIDE),
     "reproduction": ("reproduce/01_main_scenario.html", "main img", WIDE),
     "quoted_numbers": ("reproduce/02_quoted_numbers.html", "div.cell_output table", WIDE),
+    "errata_index_phone": ("paper_errata.html", "#index", NARROW),
+    "errata_evidence": ("paper_errata.html#e5", None, WIDE),
+    "evidence_cell": ("derivations/07_stability_proof.html#paper_scenario-checks", None, WIDE),
+    "readme": ("README.html", None, WIDE),
+    "results": ("book/results.html", None, WIDE),
+    "contact_physics": ("book/contact_physics.html", None, WIDE),
 }
 
 
@@ -269,6 +310,15 @@ def issue_in_title(record) -> list:
     return [record.title] if "issue" in record.title.lower() else []
 
 
+#: An issue of this project by number (an upstream one, "sympy issue 30215", is a citation), or a
+#: folder outside the repository.
+OUTSIDE = re.compile(r"(?<!sympy )\b[Ii]ssues? \d+|\.\./shared|shared/paper|/work/")
+
+
+def issue_or_outside_folder(record) -> list:
+    return [_context(record.text, m) for m in OUTSIDE.finditer(record.text)]
+
+
 def _report(found: list, what: str) -> str:
     return f"{len(found)} {what}:\n" + "\n".join(found[:8])
 
@@ -284,6 +334,8 @@ READER_CHECKS = {
         wide_code, f"code blocks wider than their column at {WIDE} px"),
     "prose_wider_than_the_screen_at_400px": (
         narrow_prose, f"prose elements wider than the screen at {NARROW} px"),
+    "issue_number_or_folder_outside_the_repository": (
+        issue_or_outside_folder, "issue numbers of this project or folders outside the repository"),
 }
 
 
@@ -398,6 +450,7 @@ def test_the_checks_catch_what_they_should(page):
     assert [e for e in narrow_prose(broken) if "inline math: y_e + y_e" in e], narrow_prose(broken)
     assert len(broken.uncaptioned) == len(clean.uncaptioned) + 3  # bare, no or empty caption
     assert issue_in_title(broken)
+    assert issue_or_outside_folder(broken) and "issue 7" in issue_or_outside_folder(broken)[0]
 
 
 def test_open_page_waits_for_a_pending_request_and_names_it(page):
@@ -407,6 +460,8 @@ def test_open_page_waits_for_a_pending_request_and_names_it(page):
     page.route(lambda url: url.endswith("/held-by-the-test.png"), held.append)  # never answered
     page.add_init_script("window.addEventListener('load', () => setTimeout(() => {"
                          " new Image().src = 'held-by-the-test.png'; }, 100))")
-    with pytest.raises(TimeoutError, match=r"pending after 3000 ms: file:.*/held-by-the-test.png"):
-        open_page(page, (SITE / FRONT).as_uri(), timeout_ms=3_000)
+    # 20 s: time for a loaded machine to load the page itself (12 s seen at a load of 10), which
+    # the same bound covers
+    with pytest.raises(TimeoutError, match=r"pending after 20000 ms: file:.*/held-by-the-test.png"):
+        open_page(page, (SITE / FRONT).as_uri(), timeout_ms=20_000)
     assert held, "the image was not requested: the check held nothing"

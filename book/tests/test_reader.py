@@ -194,7 +194,11 @@ EVIDENCE = ("[`checks`](derivations/01_steps.ipynb#positions-checks), "
 STUBS = {"README.md": "# The README\n", "paper_errata.md": f"# Errata\n\n{EVIDENCE}\n",
          "benchmarks/README.md": "# Benchmarks\n", "book/notation.md": "# Notation\n",
          "book/references.md": "# References\n", "book/index.md": "# A tiny book\n",
-         "book/api.md": "# API reference\n",
+         "book/api.md": "# API reference\n", "CONTRIBUTING.md": "# Contributing\n",
+         "CHANGELOG.md": "# Changelog\n",
+         **{f"book/{page}.md": f"# {page}\n" for page in (
+             "results", "beyond", "contact_physics", "course", "every_machine", "performance",
+             "errors_and_limits")},
          "derivations/steps.md": "# Steps\n\nThe index of steps.\n"}
 
 
