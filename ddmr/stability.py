@@ -26,8 +26,8 @@ from .symbols import GAINS, t
 
 __all__ = ["REFERENCE_PERIOD", "VARIATIONAL_RTOL", "VARIATIONAL_ATOL", "DIFFERENCE_STEP",
            "DIFFERENCE_RTOL", "DIFFERENCE_ATOL", "PERIODIC_TOLERANCE", "Floquet",
-           "linearised_matrix", "monodromy", "error_start", "error_path",
-           "monodromy_by_differences"]
+           "linearised_matrix", "liouville_determinant", "monodromy", "error_start", "error_path",
+           "monodromy_by_differences", "gains_of"]
 
 
 def _period(expressions):
@@ -41,10 +41,10 @@ def _period(expressions):
 #: The period of Sec. V's reference v_r = 2, omega_r = 2 + sin t: 2 pi s.
 REFERENCE_PERIOD = _period((scenario.V_R, scenario.OMEGA_R))
 #: Tolerances of the variational equation.  The multipliers of Sec. V's reference span many
-#: decades: about 2.2e-5 and 3.0e-11, the other three near 1e-27 (the product of all five is
-#: exp(-2 pi (k1 + k2 + k3 + k4)) = 2.7e-96, Liouville's formula).  The monodromy matrix's entries
-#: are of the size of the largest, so atol lies 11 decades below the second, which resolves the
-#: two largest; tighter settings change no digit 07 prints.
+#: decades (monodromy's example prints the two largest; the product of all five,
+#: liouville_determinant(), lies far below both).  The monodromy matrix's entries are of the
+#: size of the largest, so atol lies 11 decades below the second, which resolves the two
+#: largest; tighter settings change no digit 07 prints.
 VARIATIONAL_RTOL = 1e-12
 VARIATIONAL_ATOL = 1e-22
 #: The finite differences: starts at errors of +-DIFFERENCE_STEP along each axis.  The response
@@ -101,7 +101,8 @@ class Floquet:
         return math.log(self.spectral_radius) / self.period
 
 
-def _check_params(params):
+def gains_of(params):
+    """The gains (k1, k2, k3, k4) of a RobotParameters, or a ValueError naming params."""
     if not isinstance(params, RobotParameters):
         raise ValueError(f"params must be a RobotParameters, got {params!r}")
     return tuple(getattr(params, k.name) for k in GAINS)
@@ -150,9 +151,29 @@ def linearised_matrix(time, params=TABLE_I, reference=paper_reference):
     >>> bool(np.allclose(A + A.T, -2 * damping)), float(A[0, 1]), float(A[1, 2])
     (True, 2.0, 2.0)
     """
-    gains = _check_params(params)
+    gains = gains_of(params)
     v_r, omega_r = check_reference(reference, time)[:2]
     return np.asarray(numeric.linearised_loop_function()(v_r, omega_r, *gains), dtype=float)
+
+
+def liouville_determinant(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD,
+                          t0=0.0):
+    """det Phi(t0 + period, t0), the product of the Floquet multipliers, by Liouville's formula:
+    exp of the integral of tr A(t) over the period.  tr A = -(k1 + k2 + k3 + k4) is the same at
+    every t for every reference (A = S - D, S skew-symmetric), so the integral is period times
+    the trace at t0.
+
+    Examples
+    --------
+    Sec. V's reference with Table I's gains: far below what the variational equation resolves.
+
+    >>> from ddmr.stability import liouville_determinant
+    >>> f"{liouville_determinant():.3g}"
+    '3.12e-96'
+    """
+    gains_of(params)
+    period = positive("period", period)
+    return math.exp(period * float(np.trace(linearised_matrix(t0, params, reference))))
 
 
 def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD, t0=0.0,
@@ -208,7 +229,7 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     >>> bool(np.allclose(Phi, expm(linearised_matrix(0.0, reference=steady))))
     True
     """
-    gains = _check_params(params)
+    gains = gains_of(params)
     t0 = real("t0", t0, low=None)
     check_reference(reference, t0)
     period = positive("period", period)
@@ -239,7 +260,7 @@ def error_start(errors, params=TABLE_I, reference=paper_reference,
     (v, omega) = nu_d - (e4, e5) with nu_d the virtual control (18)."""
     x_e0, y_e0, phi_e0, e40, e50 = finite_vector("errors", errors, 5)
     x_r0, y_r0, phi_r0 = finite_vector("reference_pose0", reference_pose0, 3)
-    gains = dict(zip(GAINS, _check_params(params)))
+    gains = dict(zip(GAINS, gains_of(params)))
     v_r0, omega_r0 = check_reference(reference)[:2]
     heading = phi_r0 - phi_e0
     c, s = math.cos(heading), math.sin(heading)
@@ -304,7 +325,7 @@ def monodromy_by_differences(params=TABLE_I, reference=paper_reference, period=R
     >>> f"{nonlinear.spectral_radius:.3g}"
     '0.724'
     """
-    _check_params(params)
+    gains_of(params)
     period = positive("period", period)
     step = positive("step", step)
     _check_periodic(reference, period, 0.0)
