@@ -212,7 +212,61 @@ MUTATIONS = (
       "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - k3 * e4**2 - k4 * e5**2",
       "-k1 * x_e**2 - k2 * sp.sin(phi_e) ** 2 - 2 * k3 * e4**2 - k4 * e5**2", "07_stability_proof"),
     M("uniform stability: a constant too large", "07_stability_proof:uniform_stability",
-      "c_low = 2 / math.pi**2", "c_low = 2.2 / math.pi**2", "07_stability_proof"),
+      "c_low = 2 / sp.pi**2", "c_low = 2.2 / sp.pi**2", "07_stability_proof"),
+    M("07: (27) typed with the printed v_r cos(phi_e) (E33)", "07_stability_proof:paper_closed_loop",
+      "x_e + k1 * (omega * y_e - v + v_r * sp.cos(phi_e)) + v_r_dot * sp.cos(phi_e)",
+      "x_e + k1 * (omega * y_e - v + v_r * sp.cos(phi_e)) + v_r * sp.cos(phi_e)", "07_stability_proof"),
+    M("07: (15) typed with +x_e omega in y_e'", "07_stability_proof:paper_closed_loop",
+      "rate_y = -x_e * omega + v_r * sp.sin(phi_e)", "rate_y = x_e * omega + v_r * sp.sin(phi_e)",
+      "07_stability_proof"),
+    M("07: A with v_r doubled (still S - D, S skew)", "07_stability_proof:linearised_loop",
+      "A = jacobian.xreplace(origin)", "A = jacobian.xreplace(origin).xreplace({v_r: 2 * v_r})",
+      "07_stability_proof"),
+    M("07: Jordan's chord too steep", "07_stability_proof:uniform_stability",
+      "jordan = sp.sin(angle) - 2 * angle / sp.pi", "jordan = sp.sin(angle) - 3 * angle / sp.pi",
+      "07_stability_proof"),
+    M("07: the Taylor bound phi^3/5", "07_stability_proof:uniform_stability",
+      "phi_e**3 / 6 - phi_e + sp.sin(phi_e)", "phi_e**3 / 5 - phi_e + sp.sin(phi_e)",
+      "07_stability_proof"),
+    M("07: b halved", "07_stability_proof:mu_bound",
+      "b = vbar**2 * omegabar**2 / (2 * k1)", "b = vbar**2 * omegabar**2 / (4 * k1)",
+      "07_stability_proof"),
+    M("07: the interval box beyond the bounds", "07_stability_proof:mu_bound",
+      "iv.mpf([-2, 2])", "iv.mpf([-3, 3])", "07_stability_proof"),
+    M("07: the largest eigenvalue for the smallest", "07_stability_proof:paper_reference_bound",
+      "np.linalg.eigvalsh(np.array(Q.xreplace(values), dtype=float)).min()",
+      "np.linalg.eigvalsh(np.array(Q.xreplace(values), dtype=float)).max()", "07_stability_proof"),
+    M("07: Sylvester at mu = 1", "07_stability_proof:paper_reference_bound",
+      "{mu: sp.Rational(1, 10), omega_r: w}", "{mu: sp.Rational(1, 1), omega_r: w}",
+      "07_stability_proof"),
+    M("07: a gain set to 1, not 0", "07_stability_proof:hypotheses",
+      "Q.xreplace({k: 0, v_r: speed})", "Q.xreplace({k: 1, v_r: speed})", "07_stability_proof"),
+    M("07: R with 1 + mu k2", "07_stability_proof:region",
+      "(1 - mu * k2) * v_r * y_e", "(1 + mu * k2) * v_r * y_e", "07_stability_proof"),
+    M("07: alpha over 4 sqrt 3", "07_stability_proof:region",
+      "2 * mu * vbar * sp.sqrt(k2**2 + vbar**2 + 1) / (3 * sp.sqrt(3))",
+      "2 * mu * vbar * sp.sqrt(k2**2 + vbar**2 + 1) / (4 * sp.sqrt(3))", "07_stability_proof"),
+    M("07: the root of alpha r + beta r^2 = c", "07_stability_proof:region",
+      "c_ / (alpha_ + sp.sqrt(alpha_**2 + 2 * beta_ * c_))",
+      "c_ / (alpha_ + sp.sqrt(alpha_**2 + 4 * beta_ * c_))", "07_stability_proof"),
+    M("07: xi for both phi_e of the cubic terms", "07_stability_proof:certified_region",
+      "cubic_xi = -mu * v_r * x_e * xi * (k2 * sigma * phi_e + v_r * y_e - e5)",
+      "cubic_xi = -mu * v_r * x_e * xi * (k2 * sigma * xi + v_r * y_e - e5)", "07_stability_proof"),
+    M("07: a certified radius 0.01 too far", "07_stability_proof:certified_region",
+      "certified = region.certified_radius()", "certified = region.certified_radius() + 0.01",
+      "07_stability_proof"),
+    M("07: the witness moved inward", "07_stability_proof:measured_region",
+      "witness = np.array(found.witness)", "witness = 0.99 * np.array(found.witness)",
+      "07_stability_proof"),
+    M("07: a radius measured for c/4", "07_stability_proof:measured_region",
+      "found = region.measured_radius()", "found = region.measured_radius(kappa=c_paper / 4)",
+      "07_stability_proof"),
+    M("07: Liouville with half the trace", "07_stability_proof:floquet",
+      "liouville = math.exp(-T * sum(gains.values()))",
+      "liouville = math.exp(-T * sum(gains.values()) / 2)", "07_stability_proof"),
+    M("07: half a period", "07_stability_proof:periodic_uniformity",
+      "e.subs(t, t + reference_period)", "e.subs(t, t + reference_period / 2)",
+      "07_stability_proof"),
 )
 
 
@@ -341,8 +395,11 @@ def _step_cells(root: pathlib.Path, key: str, step_name: str) -> tuple[dict, lis
     import cells  # tools/cells.py: the layout of the derivation notebooks
     path = root / NB[key]
     try:
-        notebook = cells.parse(path)
-        step = notebook.step(step_name)
+        cells.read_cells(path)
+    except (OSError, cells.StructureError) as error:   # missing, not JSON, no list of cells
+        raise targets.TargetError(f"its file cannot be read ({error})") from None
+    try:
+        step = cells.parse(path).step(step_name)
     except (cells.StructureError, KeyError) as error:
         raise targets.TargetError(str(error).strip('"')) from None
     return json.loads(path.read_text()), [i for i in (step.index, step.checks_index) if i is not None]
