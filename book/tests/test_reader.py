@@ -314,7 +314,7 @@ NOTEBOOKS = sorted(p.relative_to(REPO).as_posix() for folder in ("derivations", 
 #: mixed cells (into a checks cell of their own, tagged `checks` or of asserts and imports only)
 #: removes.  Each is an expected failure, and a strict one: once its notebook shows no assert, the
 #: test fails until its name is removed here, so the list only shrinks.
-ASSERTS_STILL_SHOWN = set(NOTEBOOKS)
+ASSERTS_STILL_SHOWN = {p for p in NOTEBOOKS if not p.startswith("derivations/")}
 
 
 def shown_asserts(notebook) -> int:
