@@ -47,6 +47,7 @@ numeric           the one numeric layer: the model and the law as fast functions
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
 simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate()
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
+region            the strict Lyapunov function near e = 0 and the region it proves
 metrics           run metrics: extremes, settling times
 batch             many closed loops at once, as numpy arrays
 summary           the key numbers of a run: units, definitions, the paper's values
@@ -92,6 +93,8 @@ def __getattr__(name):
     # one never rebinds an entry point's name to a module.
     if name in ENTRY_POINTS:
         return getattr(importlib.import_module(f"{__name__}.{ENTRY_POINTS[name]}"), name)
+    if name == "__version__":  # pyproject.toml's, as installed (read on first use)
+        return importlib.import_module("importlib.metadata").version(__name__)
     if not name.startswith("_") and (pathlib.Path(__file__).parent / f"{name}.py").is_file():
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

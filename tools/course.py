@@ -22,8 +22,16 @@ A course notebook is its derivation with three changes:
   answer cell that calls it scores 0 for the step; and every name the answer cell binds from its
   solution region on that the checks use is held by its shape and by `agrees(name, [...])`,
   three numbers computed here from the solution (tools/coursework.py).  The other checks (the
-  properties, the comparisons with the paper's printed equations) stay as they are.
+  properties, the comparisons with the paper's printed equations) stay as they are.  The cell
+  imports, in its first lines, each helper it uses (agrees, shape_of, answer_called from
+  coursework; is_zero, sp, ... as the derivation's checks cell does), so that an answer cell
+  that rebinds one does not change what the checks do.
 The derivations in the repository, the instructor's version, keep their comparisons with ddmr.
+
+What no check in the student's kernel can prevent (nbgrader runs the checks there): an answer
+cell can patch a module the checks import (coursework.agrees, sympy), undo the record of its
+calls, or rebind a builtin or a name an earlier step defined; the course's checks hold against a
+careless student, not against one who sets out to defeat them.
 
 A later step builds on the student's own earlier results, so a wrong step also costs the steps
 that use it: each check tests what the notebook computed, and crediting a later step on its own
@@ -34,6 +42,7 @@ from __future__ import annotations
 import argparse
 import ast
 import contextlib
+import copy
 import dataclasses
 import importlib
 import importlib.util
@@ -56,12 +65,19 @@ import cells  # noqa: E402  (tools/cells.py)
 
 OUT = ROOT / "_build" / "course"
 COURSE_ID = "ddmr-derivations"
+TOOL = "tools/course.py"  # what a course notebook it wrote records (cells.mark_written)
+#: What a course's own nbgrader_config.py, which is kept, may lack of the one this tool writes.
+CONFIG_SETTINGS = ("c.Execute.timeout", "DDMR_FIGURES_DIR")
 ANSWER_MODULES = ("ddmr.kinematics", "ddmr.dynamics", "ddmr.control")  # = coursework.WATCHED
 #: Functions of those modules that are notation or tools, not a step's answer.
 TOOLS = {"ddmr.kinematics.tidy", "ddmr.kinematics.q_vector", "ddmr.kinematics.q_dot_vector",
          "ddmr.kinematics.nu_vector", "ddmr.kinematics.solve_linear", "ddmr.dynamics.tau_vector",
          "ddmr.dynamics.lambda_vector", "ddmr.control.rotation"}
-IMPORT_LINE = "from coursework import agrees, answer_called, shape_of  # the checks' helpers (course only)"
+#: First in the course's import cell: importing coursework wraps ddmr's answer functions before
+#: the import cell binds them (so that answer_called sees every call).
+IMPORT_LINE = "import coursework  # course only: the checks see which ddmr functions an answer calls"
+#: What the student checks take from coursework (each checks cell imports those it uses).
+COURSEWORK_HELPERS = ("agrees", "answer_called", "shape_of")
 
 INTRO = """**This notebook is an assignment.** Each cell that says `# YOUR CODE HERE` is a step to \
 derive: replace `raise NotImplementedError()` by the lines that compute what the cell's text asks \
@@ -170,6 +186,11 @@ class Statement:
     names: set            # the names it loads
     stores: set           # the names it binds
     assignment: bool      # it only binds names (no assert, no call for its effect)
+    node: ast.stmt        # the statement itself (an import is cut to the names still used)
+
+    @property
+    def is_import(self) -> bool:
+        return isinstance(self.node, (ast.Import, ast.ImportFrom))
 
 
 def checks_statements(checks: str, aliases: dict) -> tuple[str, list]:
@@ -189,7 +210,7 @@ def checks_statements(checks: str, aliases: dict) -> tuple[str, list]:
         message = next((a.msg.value for a in ast.walk(node) if isinstance(a, ast.Assert)
                         and isinstance(a.msg, ast.Constant) and isinstance(a.msg.value, str)), None)
         statements.append(Statement(text, dropped, calls, message, loads, _names(node, ast.Store),
-                                    isinstance(node, (ast.Assign, ast.AnnAssign))))
+                                    isinstance(node, (ast.Assign, ast.AnnAssign)), node))
     used = set()  # an assignment that no kept statement after it uses is dropped with the rest
     for statement in reversed(statements):
         if not statement.dropped and statement.assignment and not statement.stores & used:
@@ -209,18 +230,33 @@ def describe(shape) -> str:
     return f"a sequence of {len(shape)}"
 
 
-def student_checks(step: cells.Step, aliases: dict, values: dict, coursework) -> tuple[str, dict]:
-    """The student version of a step's checks cell, and what was done (for the report)."""
+def _import_text(node: ast.stmt, used: set) -> str | None:
+    """An import statement cut to the names in `used` (None when none is left)."""
+    kept = [a for a in node.names if (a.asname or a.name.split(".")[0]) in used]
+    if not kept:
+        return None
+    node = copy.copy(node)
+    node.names = kept
+    return ast.unparse(node)
+
+
+def student_checks(step: cells.Step, aliases: dict, values: dict, coursework,
+                   functions=None) -> tuple[str, dict]:
+    """The student version of a step's checks cell, and what was done (for the report).
+
+    It imports each helper it uses itself (the course's from coursework, the derivation's as its
+    checks cell imports them), so that an answer cell that rebinds one changes nothing here;
+    `functions`: the notebook's own functions (cells.step_functions), whose helpers count too."""
     header, statements = checks_statements(step.checks, aliases)
     forbidden = sorted({c for s in statements for c in s.calls})
     checks_tree = ast.parse(step.checks)
     free = _names(checks_tree, ast.Load) - _names(checks_tree, ast.Store)
     targets = sorted(free & bound_from_solution(step.source))
-    out = [header] if header else []
+    out = []
     for dotted in forbidden:
         out.append(f'assert not answer_called("{dotted}"), (\n'
                    f'    "{step.name}: derive it; the answer cell calls {dotted}, which computes it")')
-    out += [s.text for s in statements if not s.dropped]
+    out += [s.text for s in statements if not s.dropped and not s.is_import]
     held, skipped = [], []
     for name in targets:
         try:
@@ -239,6 +275,11 @@ def student_checks(step: cells.Step, aliases: dict, values: dict, coursework) ->
         held.append(name)
     if not held and not any(not s.dropped and "assert" in s.text for s in statements):
         raise RuntimeError(f"{step.name}: its student checks would check nothing")
+    used = cells.used_names("\n".join(out), functions)
+    own = [name for name in COURSEWORK_HELPERS if name in used]
+    lines = [f"from coursework import {', '.join(own)}"] if own else []
+    lines += [text for s in statements if s.is_import and (text := _import_text(s.node, used))]
+    out = ([header] if header else []) + lines + ([""] if lines else []) + out
     return "\n".join(out), {"forbidden": forbidden, "held": held, "skipped": skipped,
                             "dropped": sum(s.dropped for s in statements)}
 
@@ -263,8 +304,11 @@ def student_notebook(path, quiet: bool = True):
     path = pathlib.Path(path)
     notebook = cells.parse(path)
     coursework = load_coursework()
-    runner = cells.StepRunner(notebook, before_cell=coursework.new_cell)
+    # the steps run after the course notebook's own import cell, as a student's kernel runs them
+    course_notebook = dataclasses.replace(notebook, imports=IMPORT_LINE + "\n" + notebook.imports)
+    runner = cells.StepRunner(course_notebook, before_cell=coursework.new_cell)
     aliases = import_aliases(notebook.imports)
+    functions = cells.step_functions(notebook)
     nb = nbformat.read(path, as_version=4)
     report = {}
     for step in notebook.steps:
@@ -275,9 +319,11 @@ def student_notebook(path, quiet: bool = True):
             outcome = runner.run_cell(step.source, namespace, f"{path.name}:{step.name}")
             if not outcome.ok:
                 raise RuntimeError(f"{path.name}, step {step.name!r}: the solution fails:\n{outcome.text}")
-            checks, report[step.name] = student_checks(step, aliases, namespace, coursework)
-            namespace.update(agrees=coursework.agrees, answer_called=coursework.answer_called,
-                             shape_of=coursework.shape_of)
+            checks, report[step.name] = student_checks(step, aliases, namespace, coursework, functions)
+            unimported = cells.unimported_helpers(checks, runner.helpers(), functions)
+            if unimported:
+                raise RuntimeError(f"{path.name}, step {step.name!r}: its student checks use "
+                                   f"{', '.join(unimported)} without importing them")
             outcome = runner.run_cell(checks, namespace, f"{path.name}:{step.name}:student checks")
         if not outcome.ok:
             raise RuntimeError(f"{path.name}, step {step.name!r}: the solution fails its student checks:\n"
@@ -321,22 +367,67 @@ def create_gradebook(path: pathlib.Path) -> None:
         os.environ["PATH"] = old
 
 
+def _first_line(path: pathlib.Path) -> str | None:
+    try:
+        return path.read_text(encoding="utf-8").split("\n", 1)[0]
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def check_targets(out: pathlib.Path, paths) -> None:
+    """A ValueError naming the first input or target that is wrong, before anything is written:
+    an input that is not a derivation; --out a file; a course notebook this tool did not write,
+    or one changed since (the instructor's edits); a coursework.py it did not write."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file, not a folder")
+    for path in paths:
+        cells.derivation(path)  # a StructureError (a ValueError) names what is wrong
+    stems = [path.stem for path in paths]
+    if len(set(stems)) != len(stems):
+        raise ValueError(f"two notebooks given have the same name: {', '.join(map(str, paths))}")
+    ours = _first_line(TOOLS_DIR / "coursework.py")
+    for path in paths:
+        folder = out / "source" / path.stem
+        if folder.exists() and not folder.is_dir():
+            raise ValueError(f"{folder} is a file, not an assignment's folder; nothing was written")
+        reason = cells.may_not_write(folder / path.name, TOOL, paths)
+        helpers = folder / "coursework.py"
+        if reason is None and helpers.exists() and _first_line(helpers) != ours:
+            reason = f"{helpers} exists and was not written by {TOOL}"
+        if reason:
+            raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
+    config = out / "nbgrader_config.py"
+    if config.exists() and not config.is_file():
+        raise ValueError(f"{config} is not a file; nothing was written")
+
+
 def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
-    """The course directory `out`: nbgrader_config.py and one assignment per notebook."""
-    out = pathlib.Path(out)
+    """The course directory `out`: nbgrader_config.py, unless it has one, and one assignment per
+    notebook.  Only this tool's assignments (source/<stem>/<stem>.ipynb and its coursework.py) are
+    written, each file atomically, after every notebook is built; a course's own config, its
+    other assignments and files, gradebook, releases and submissions are left as they are."""
+    out, paths = pathlib.Path(out), [pathlib.Path(path) for path in paths]
+    check_targets(out, paths)
+    built = [(path, *student_notebook(path)[:2]) for path in paths]  # all, before any is written
     (out / "source").mkdir(parents=True, exist_ok=True)
-    (out / "nbgrader_config.py").write_text(CONFIG.replace("{course_id}", COURSE_ID))
+    config, ours = out / "nbgrader_config.py", CONFIG.replace("{course_id}", COURSE_ID)
+    if not config.exists():
+        with atomic_path(config) as tmp:
+            tmp.write_text(ours)
+    elif (kept := config.read_text(encoding="utf-8", errors="replace")) != ours and not quiet:
+        lacks = [setting for setting in CONFIG_SETTINGS if setting not in kept]
+        print(f"{config}: the course's own, kept" + (f" (tools/course.py's would also set "
+                                                       f"{', '.join(lacks)})" if lacks else ""))
     create_gradebook(out / "gradebook.db")
     reports = {}
-    for path in paths:
-        path = pathlib.Path(path)
-        nb, report, _ = student_notebook(path)
+    for path, nb, report in built:
         folder = out / "source" / path.stem
         folder.mkdir(parents=True, exist_ok=True)
-        shutil.copy(TOOLS_DIR / "coursework.py", folder / "coursework.py")
+        with atomic_path(folder / "coursework.py") as tmp:
+            shutil.copyfile(TOOLS_DIR / "coursework.py", tmp)
         target = folder / path.name
         with atomic_path(target) as tmp:  # an interrupt never leaves half a notebook
-            nbformat.write(nb, tmp)
+            nbformat.write(cells.mark_written(nb, TOOL), tmp)
         reports[path.stem] = report
         if not quiet:
             held = sum(len(r["held"]) for r in report.values())
@@ -348,14 +439,20 @@ def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
 
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=pathlib.Path, default=OUT)
+    parser.add_argument("--out", type=cells.output, default=OUT)
     parser.add_argument("notebooks", nargs="*", type=pathlib.Path)
     args = parser.parse_args(argv)
     paths = args.notebooks or sorted((ROOT / "derivations").glob("*.ipynb"))
+    folders = [p for p in paths if p.is_dir()]
+    if folders:
+        sys.exit(f"{folders[0]} is a folder, not a notebook")
     missing = [p for p in paths if not p.is_file()]
     if missing:
         sys.exit(f"no such notebook: {', '.join(map(str, missing))}")
-    write(args.out, paths)
+    try:
+        write(args.out, paths)
+    except (ValueError, RuntimeError, OSError) as error:  # a refusal, a failing solution, a disk
+        sys.exit(f"tools/course.py: {error}")
     print(f"in {args.out}: nbgrader generate_assignment NAME, then nbgrader autograde NAME "
           f"({', '.join(p.stem for p in paths)})")
 
