@@ -26,6 +26,7 @@ formatting        numbers rounded to significant figures, as printed and publish
 parameters        Table I (TABLE_I) and the RobotParameters dataclass
 symbols           the SymPy symbols shared by every derivation
 scenario          Sec. V's reference and initial conditions, stated once
+expressions       a reference given by expressions of t, read by a whitelist grammar
 paper             the numbers and shapes Sec. V quotes, typed once as printed
 kinematics        positions, constraints Lambda (4), velocity maps S (6), A or C
 dynamics          Lagrange's equations (8)-(9), reduced model (10), torque law (11)
@@ -39,6 +40,7 @@ source_cache      the disk cache of generated source: where, whose, read, writte
 numeric           the one numeric layer: model and law as fast functions, cached
 closed_loop       one closed-loop run: its record (Simulation), its shared checks
 simulation        the loop integrated: simulate(), simulate_sampled(), evaluate()
+robot_file        the reader's robot file (TOML): robot, gains, reference, start
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
 metrics           run metrics: extremes, settling times
 batch_inputs      simulate_batch's arguments checked: parameters, initial states
@@ -53,6 +55,9 @@ schematic         the robot from ddmr's geometry: the lost Fig. 1 (matplotlib)
 mjcf              the robot on a floor for MuJoCo, without MuJoCo
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
+report            a robot's report: its run, key numbers, figures and verdicts
+cli               the command line: ddmr run [ROBOT.toml] --out DIR
+__main__          python -m ddmr: the command line
 """
 import importlib
 import pathlib

@@ -1,0 +1,7 @@
+"""``python -m ddmr``: the command line of ddmr.cli (``python -m ddmr run --help``)."""
+import sys
+
+from .cli import main
+
+if __name__ == "__main__":
+    sys.exit(main())
