@@ -55,6 +55,7 @@ schematic         the robot from ddmr's geometry: the lost Fig. 1 (matplotlib)
 mjcf              the robot on a floor for MuJoCo, without MuJoCo
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
+verdicts          a robot's verdicts: stability hypotheses, torques, friction, settling
 report            a robot's report: its run, key numbers, figures and verdicts
 cli               the command line: ddmr run [ROBOT.toml] --out DIR
 __main__          python -m ddmr: the command line

@@ -13,6 +13,7 @@ import ast
 import dataclasses
 import math
 
+import mpmath
 import numpy as np
 import sympy as sp
 from sympy.calculus.util import continuous_domain, lcim, periodicity
@@ -21,7 +22,8 @@ from .scenario import OMEGA_R, V_R, paper_reference
 from .symbols import t
 
 __all__ = ["FUNCTIONS", "MAX_TEXT", "MAX_NODES", "MAX_CONSTANT", "MAX_EXPONENT",
-           "ExpressionError", "parse_expression", "constant", "Reference", "not_finite"]
+           "ExpressionError", "parse_expression", "constant", "Reference", "not_finite",
+           "BOUND_PIECES", "bounds"]
 
 #: The functions an expression may call, by the name it calls them.  Each is smooth where it is
 #: finite, so the reference is C^1 wherever the check of its domain passes.
@@ -305,6 +307,8 @@ def _common_period(v_r, omega_r):
 def not_finite(expression, t_final):
     """Why an expression of t, or its rate, is not finite and real on [0, t_final]; None if it is.
 
+    t_final is a float or a SymPy number (such as 2*pi).
+
     SymPy's continuous_domain decides where it can (a pole between grid points included); the
     values on a grid of 10,001 points catch what overflows the floats.
 
@@ -317,8 +321,9 @@ def not_finite(expression, t_final):
     >>> not_finite(parse_expression("2 + sin(t)"), 10.0) is None
     True
     """
-    interval = sp.Interval(0, sp.Rational(repr(t_final)))
-    grid = np.linspace(0.0, t_final, 10_001)
+    end = t_final if isinstance(t_final, sp.Basic) else sp.Rational(repr(float(t_final)))
+    interval = sp.Interval(0, end)
+    grid = np.linspace(0.0, float(end), 10_001)
     for what, e in (("", expression), ("the rate of ", sp.diff(expression, t))):
         try:
             domain = continuous_domain(e, t, interval)
@@ -336,3 +341,106 @@ def not_finite(expression, t_final):
     return None
 
 
+
+
+# --- certified bounds ----------------------------------------------------------------------------
+
+#: The pieces bounds() cuts an interval into: each piece's range is enclosed by interval
+#: arithmetic, which overestimates by about the piece's width times the expression's slope.
+BOUND_PIECES = 2048
+
+
+def bounds(expression, low, high, pieces=BOUND_PIECES):
+    """Certified bounds of an expression of t over [low, high]: lo <= expression(t) <= hi there.
+
+    Each of `pieces` equal sub-intervals is evaluated in interval arithmetic (mpmath.iv, outward
+    rounded), node by node over the SymPy expression, so the bounds hold for every t, not only
+    at sampled points; they are at most a little wider than the true range.
+
+    Parameters
+    ----------
+    expression : sympy.Expr
+        An expression of ddmr.symbols.t made by parse_expression() (its functions only).
+    low, high : float or sympy.Expr
+        The interval, low < high.
+    pieces : int, optional
+        The sub-intervals.
+
+    Returns
+    -------
+    tuple of float
+        (lo, hi); -inf or inf where the expression is unbounded (a pole) or undefined.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> lo, hi = bounds(parse_expression("1.5 + 0.3*cos(t)"), 0, 2 * sp.pi)
+    >>> 1.2 - 1e-3 < lo <= 1.2, 1.8 <= hi < 1.8 + 1e-3
+    (True, True)
+    >>> bounds(parse_expression("2"), 0, 1)
+    (2.0, 2.0)
+    """
+    with mpmath.workprec(60):
+        start, end = _interval(sp.sympify(low)), _interval(sp.sympify(high))
+        width = (end - start) / pieces
+        lo, hi = math.inf, -math.inf
+        for i in range(pieces):
+            piece = mpmath.iv.mpf([(start + i * width).a, (start + (i + 1) * width).b])
+            try:
+                value = _interval(expression, piece)
+            except (ValueError, ZeroDivisionError, TypeError):   # outside a domain
+                return -math.inf, math.inf
+            lo, hi = min(lo, float(value.a)), max(hi, float(value.b))
+    return lo, hi
+
+
+#: Functions of the grammar that mpmath.iv lacks, as monotone (or even) wrappers of mpmath's.
+def _monotone(f):
+    def enclose(x):
+        a, b = f(x.a), f(x.b)
+        return mpmath.iv.mpf([min(a, b), max(a, b)]) * mpmath.iv.mpf([1 - 2**-50, 1 + 2**-50])
+    return enclose
+
+
+def _cosh(x):
+    # cosh is even and grows away from 0: its minimum over x is at 0 when x holds 0
+    low = 1 if x.a <= 0 <= x.b else min(mpmath.cosh(x.a), mpmath.cosh(x.b))
+    high = max(mpmath.cosh(x.a), mpmath.cosh(x.b))
+    return mpmath.iv.mpf([low, high]) * mpmath.iv.mpf([1 - 2**-50, 1 + 2**-50])
+
+
+_INTERVAL_FUNCTIONS = {sp.sin: mpmath.iv.sin, sp.cos: mpmath.iv.cos, sp.tan: mpmath.iv.tan,
+                       sp.exp: mpmath.iv.exp, sp.log: mpmath.iv.log,
+                       sp.sinh: _monotone(mpmath.sinh), sp.tanh: _monotone(mpmath.tanh),
+                       sp.atan: _monotone(mpmath.atan), sp.cosh: _cosh}
+
+
+def _interval(expression, piece=None):
+    """An expression's range over piece (an mpmath.iv interval of t), node by node."""
+    if expression == t:
+        return piece
+    if expression is sp.pi:
+        return mpmath.iv.pi
+    if expression.is_Rational:
+        return mpmath.iv.mpf(expression.p) / expression.q
+    if expression.is_Float:
+        return mpmath.iv.mpf(str(expression))
+    if expression.is_Add:
+        return sum((_interval(arg, piece) for arg in expression.args), mpmath.iv.mpf(0))
+    if expression.is_Mul:
+        product = mpmath.iv.mpf(1)
+        for arg in expression.args:
+            product *= _interval(arg, piece)
+        return product
+    if expression.is_Pow:
+        base, exponent = expression.args
+        if exponent.is_Integer:
+            return _interval(base, piece) ** int(exponent)
+        base = _interval(base, piece)
+        if base.a < 0:      # a root of a negative number: not real there
+            raise ValueError("a fractional power of a negative number")
+        return base ** _interval(exponent, piece)
+    function = _INTERVAL_FUNCTIONS.get(expression.func)
+    if function is None:
+        raise TypeError(f"no interval form for {expression.func}")
+    return function(_interval(expression.args[0], piece))

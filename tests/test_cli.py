@@ -99,6 +99,7 @@ def test_a_bad_file_gets_one_line_exit_2_and_nothing_written(case, out_dir, tmp_
     assert _snapshot(out_dir) == before
 
 
+@pytest.mark.slow
 def test_the_console_script_and_python_m_give_the_same_line(tmp_path):
     robot = tmp_path / "robot.toml"
     robot.write_text(BAD_FILES["unknown key"][0])

@@ -120,6 +120,7 @@ def test_constant_powers_are_refused_before_they_are_computed():
     assert time.perf_counter() - start < 1.0
 
 
+@pytest.mark.slow
 def test_the_rates_are_derived():
     # the reference's v_r' and omega_r' against central differences of its own v_r and omega_r
     ref = Reference.from_expressions(parse_expression("1 + 0.3*sin(2*t)"),
@@ -133,6 +134,7 @@ def test_the_rates_are_derived():
         assert v == pytest.approx(1 + 0.3 * math.sin(2 * time), rel=1e-15)
 
 
+@pytest.mark.slow
 def test_sec_v_s_reference_is_recognised_however_written():
     ref = Reference.from_expressions(parse_expression("4/2"), parse_expression("sin(t) + 2"))
     assert ref.is_paper and ref.kind == "Sec. V's"
@@ -141,6 +143,7 @@ def test_sec_v_s_reference_is_recognised_however_written():
     assert not other.is_paper and other.kind == "expressions"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("v_r, omega_r, period", [
     ("2", "2 + sin(t)", 2 * math.pi),
     ("1 + 0.1*cos(3*t)", "sin(2*t)", 2 * math.pi),
@@ -160,6 +163,7 @@ def test_a_periodic_reference_is_recognised(v_r, omega_r, period):
                 assert np.allclose(ref(time + period), ref(time), rtol=1e-12, atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("text, where", [
     ("1/(t - 5)", "at t = 5 s"), ("1/(t - 0.12345)", "at t = 0.12345 s"),
     ("log(t)", "at t = 0 s"), ("sqrt(t - 1)", "at t = 0 s"), ("tan(t)", "at t = 1.5708 s"),
