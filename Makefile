@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test test-unit bench book test-book mutate exercises course format clean-venv python-version
+.PHONY: reproduce test test-unit bench book test-book mutate exercises course format generate clean-venv python-version
 
 # The interpreter is checked first, in one line: the floor is pyproject's requires-python (the pin
 # that needs it is soupsieve==4.1.4: Python >= 3.11.5; Debian bookworm's 3.11.2 cannot install it).
@@ -81,6 +81,11 @@ test-book: book
 # stops the run, named.
 mutate: $(STAMP)
 	$(PY) tools/mutate.py
+
+# ddmr/generated.py written again from ddmr's symbolic model and law, after a change to them
+# (tests/test_codegen.py fails while it is stale; until then ddmr builds the functions in memory).
+generate: $(STAMP)
+	$(PY) -m ddmr.codegen
 
 # The notebooks' code cells formatted to 86 columns (pyproject's [tool.ruff]); outputs untouched.
 # A reformat moves no target of `make mutate` (each is found by its structure, not its text).
