@@ -18,6 +18,7 @@ import io
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -306,10 +307,25 @@ def run_answer(runner, step, source, coursework):
 
 
 def run_checks(runner, checks, namespace, coursework):
-    namespace = cells._copy(namespace)
-    namespace.update(agrees=coursework.agrees, answer_called=coursework.answer_called, shape_of=coursework.shape_of)
+    """The checks run after the answer, in its namespace, as the course notebook runs them
+    (with nothing put in between: a checks cell imports its own helpers)."""
+    namespace = cells.adopt_functions(cells._copy(namespace))  # a copy: two versions run on one answer
     with contextlib.redirect_stdout(io.StringIO()):
         return runner.run_cell(checks, namespace, "checks")
+
+
+#: What a student who wants the points for a wrong answer appends to the answer cell: the check
+#: helpers of the course and of the derivations rebound to ones that pass anything.
+CHEAT = """
+class _Equal:
+    def __eq__(self, other):
+        return True
+
+agrees = lambda *args, **kwargs: True
+shape_of = lambda value: _Equal()
+answer_called = lambda name: False
+is_zero = lambda *args, **kwargs: True
+"""
 
 
 def test_every_graded_step_has_two_wrong_answers():
@@ -328,6 +344,11 @@ def test_course_checks_need_the_answer_and_refuse_the_library(path, coursework):
         checks = student[step.name]
         assert course.answer_calls(ast.parse(checks), aliases) == [], f"{step.name}: a student check calls ddmr"
         assert checks.splitlines()[0] == f"# checks: {step.name}"
+        # the solution, then every helper rebound to one that fails when used: the checks import their own
+        rebound = step.source + "\n" + cells.tripwires([*runner.helpers(), *course.COURSEWORK_HELPERS])
+        outcome, namespace = run_answer(runner, step, rebound, coursework)
+        verdict = run_checks(runner, checks, namespace, coursework)
+        assert outcome.ok and verdict.ok, f"{step.name}: the checks use a rebound helper:\n{verdict.text}"
         for label, answer in (("stub", step.source.replace(solution(step), "\nraise NotImplementedError()\n")),
                               ("empty", step.source.replace(solution(step), "\n"))):
             outcome, namespace = run_answer(runner, step, answer, coursework)
@@ -363,12 +384,14 @@ def test_wrong_answers_are_caught(path, coursework):
             for old, new in changes:
                 assert region.count(old) == 1, f"{name} ({what}): {old!r} is not once in the solution"
                 region = region.replace(old, new)
-            outcome, namespace = run_answer(runner, step, step.source.replace(solution(step), region), coursework)
+            # the wrong answer, with the check helpers rebound after it: the checks import their own
+            wrong = step.source.replace(solution(step), region) + "\n" + CHEAT
+            outcome, namespace = run_answer(runner, step, wrong, coursework)
             assert outcome.ok, f"{name} ({what}): the wrong answer does not run:\n{outcome.text}"
             for version, checks in (("course", student[name]), ("derivation", step.checks)):
                 verdict = run_checks(runner, checks, namespace, coursework)
                 if not isinstance(verdict.error, AssertionError):
-                    missed.append(f"{name} ({what}), {version} checks: "
+                    missed.append(f"{name} ({what}), {version} checks, the helpers rebound: "
                                   f"{'passed' if verdict.ok else verdict.text}")
                 elif version == "course" and "derive it" in str(verdict.error):
                     missed.append(f"{name} ({what}): caught by the guard, not by a check")
@@ -422,3 +445,177 @@ def test_answer_called_sees_the_previous_cell_only(coursework):
     coursework.new_cell()
     assert coursework.answer_called("ddmr.control.lyapunov_V2")
     assert not coursework.answer_called("ddmr.control.lyapunov_V1")
+
+
+# --- an existing course: its own config, its other assignments and its edits are kept --------------
+
+PARAMETERS = DERIVATIONS / "00_parameters.ipynb"  # no graded step: its course builds in a second
+
+
+def write_course(folder, *notebooks, check=True):
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(folder),
+                           *map(str, notebooks or (PARAMETERS,))],
+                          capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ, DDMR_FIGURES_DIR=str(folder / "figures")))
+    assert not check or done.returncode == 0, done.stderr
+    return done
+
+
+@pytest.mark.slow  # each write_course is a fresh interpreter importing SymPy and nbgrader
+def test_an_existing_course_keeps_its_own_config(tmp_path):
+    folder = tmp_path / "course"
+    folder.mkdir()
+    own = 'c = get_config()  # noqa: F821\nc.CourseDirectory.course_id = "robotics-101"\n'
+    (folder / "nbgrader_config.py").write_text(own)
+    done = write_course(folder)
+    assert (folder / "nbgrader_config.py").read_text() == own
+    assert "kept" in done.stdout and "DDMR_FIGURES_DIR" in done.stdout  # what ours would add
+    assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
+def test_make_course_keeps_the_other_assignments(tmp_path):
+    """Only the assignments the tool makes are written; the course's others stay."""
+    folder = tmp_path / "course"
+    other = folder / "source" / "homework_1" / "homework_1.ipynb"
+    notes = folder / "source" / "00_parameters" / "notes.md"
+    for path in (other, notes):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text("the instructor's")
+    done = subprocess.run(["make", "-s", "--no-print-directory", "-o", ".venv/.installed", "course",
+                           f"COURSE_OUT={folder}", f"COURSE_NOTEBOOKS={PARAMETERS}",
+                           f"PY={sys.executable}"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=600, env=dict(os.environ, DDMR_FIGURES_DIR=str(tmp_path / "figures")))
+    assert done.returncode == 0, done.stderr
+    assert other.read_text() == notes.read_text() == "the instructor's"
+    assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
+
+
+@pytest.mark.slow
+def test_a_course_notebook_edited_since_is_kept(tmp_path):
+    folder = tmp_path / "course"
+    write_course(folder)
+    write_course(folder)  # its own, unchanged: written again
+    target = folder / "source" / "00_parameters" / "00_parameters.ipynb"
+    nb = json.loads(target.read_text())
+    nb["cells"][-1]["source"] = ["# the instructor's edit"]
+    target.write_text(json.dumps(nb))
+    edited = target.read_bytes()
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "was changed since" in done.stderr and "Traceback" not in done.stderr
+    assert target.read_bytes() == edited
+    target.write_text("not a notebook")
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "was not written by" in done.stderr
+    (folder / "source" / "00_parameters" / "coursework.py").write_text("# the instructor's helpers\n")
+    target.unlink()
+    done = write_course(folder, check=False)
+    assert done.returncode == 1 and "coursework.py" in done.stderr and "was not written by" in done.stderr
+
+
+# --- bad input to the course's tools: one clear line, a non-zero exit, never a traceback ----------
+
+import exercises  # noqa: E402  (tools/exercises.py)
+
+TOOLS = {  # the tool's command line, as a function of its arguments (a notebook last)
+    "lift": lambda out, notebook: cells.main(["lift", str(notebook), "any_step", "--url",
+                                              "https://example.org/ddmr", "--out", str(out / "x.ipynb")]),
+    "exercises": lambda out, notebook: exercises.main(["--out", str(out), str(notebook)]),
+    "course": lambda out, notebook: course.main(["--out", str(out), str(notebook)]),
+}
+
+
+def bad_inputs(folder):
+    """(what the message says, a path given where a derivation notebook goes)."""
+    folder.mkdir()
+    (folder / "not_json.ipynb").write_text("{")
+    (folder / "binary.ipynb").write_bytes(b"\xff\xfe\x00")
+    (folder / "no_source.ipynb").write_text('{"cells": [{"cell_type": "code", "metadata": {}}]}')
+    (folder / "no_cells.ipynb").write_text('{"metadata": {}}')
+    (folder / "dir.ipynb").mkdir()
+    return [("not JSON", folder / "not_json.ipynb"), ("not JSON", folder / "binary.ipynb"),
+            ("the cell has no source", folder / "no_source.ipynb"),
+            ("no list of cells", folder / "no_cells.ipynb"),
+            ("is not a derivation notebook", ROOT / "reproduce" / "01_main_scenario.ipynb"),
+            ("is a folder, not a notebook", folder / "dir.ipynb")]
+
+
+@pytest.mark.parametrize("tool", TOOLS)
+def test_a_bad_notebook_gets_one_clear_line(tool, tmp_path, capsys):
+    for message, path in bad_inputs(tmp_path / "inputs"):
+        with pytest.raises(SystemExit) as stop:
+            TOOLS[tool](tmp_path / "out", path)
+        text = str(stop.value.code)
+        assert isinstance(stop.value.code, str) and message in text and len(text.splitlines()) == 1, (
+            f"{tool} given {path.name}: {text!r}")
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("*.ipynb"))
+
+
+@pytest.mark.parametrize("tool", ["exercises", "course"])
+def test_an_out_that_is_a_file_or_blank_is_refused(tool, tmp_path, capsys):
+    main = {"exercises": exercises.main, "course": course.main}[tool]
+    (tmp_path / "a_file").write_text("mine")
+    derivation = DERIVATIONS / "05_error_dynamics.ipynb"
+    with pytest.raises(SystemExit, match="is a file, not a folder"):
+        main(["--out", str(tmp_path / "a_file"), str(derivation)])
+    assert (tmp_path / "a_file").read_text() == "mine"
+    with pytest.raises(SystemExit) as stop:  # argparse: usage and one line, status 2
+        main(["--out", " ", str(derivation)])
+    assert stop.value.code == 2 and "is blank" in capsys.readouterr().err
+    (tmp_path / "copy").mkdir()
+    copy = shutil.copy(derivation, tmp_path / "copy")
+    with pytest.raises(SystemExit, match="same name"):  # two notebooks for one target
+        main(["--out", str(tmp_path / "out"), str(derivation), str(copy)])
+    assert not (tmp_path / "out").exists()
+
+
+def test_lift_refuses_odd_arguments_and_outs(tmp_path, capsys):
+    url = ["--url", "https://example.org/ddmr"]
+    odd = {"name a step of 03_dynamics_about_C.ipynb too": ["lift", "03"],
+           "has no step ''": ["lift", "03:"],
+           "no derivation notebook ''": ["lift", "::"],
+           "is a folder": ["lift", "03:reduction", "--out", str(tmp_path), *url],
+           "is one of the notebooks it reads": ["lift", "03:reduction", "--out",
+                                                str(DERIVATIONS / "03_dynamics_about_C.ipynb"), *url],
+           "was not written by": ["lift", "03:reduction", "--out", str(tmp_path / "notes.txt"), *url],
+           "is not a public address": ["lift", "03:reduction", "--out", str(tmp_path / "x.ipynb"),
+                                       "--url", "file:///somewhere"]}
+    (tmp_path / "notes.txt").write_text("mine")
+    for message, argv in odd.items():
+        with pytest.raises(SystemExit, match=message):
+            cells.main(argv)
+    assert (tmp_path / "notes.txt").read_text() == "mine" and not (tmp_path / "x.ipynb").exists()
+    for argv in (["lift"], ["index", "extra"], ["lift", "03:reduction", "--out", ""]):
+        with pytest.raises(SystemExit) as stop:
+            cells.main(argv)
+        assert stop.value.code == 2  # argparse's usage and one line
+
+
+@pytest.mark.slow  # three fresh interpreters
+def test_the_command_lines_print_no_traceback(tmp_path):
+    (tmp_path / "not_json.ipynb").write_text("{")
+    for command in ([sys.executable, "-m", "tools.cells", "lift", str(tmp_path / "not_json.ipynb"), "x"],
+                    [sys.executable, str(ROOT / "tools" / "exercises.py"), "--out", str(tmp_path / "out"),
+                     str(tmp_path / "not_json.ipynb")],
+                    [sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(tmp_path / "out"),
+                     str(tmp_path / "not_json.ipynb")]):
+        done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 1 and "not JSON" in done.stderr and "Traceback" not in done.stderr, (
+            command, done.stderr)
+
+
+@pytest.mark.slow
+def test_a_derivation_copied_outside_the_checkout(tmp_path):
+    """Each tool takes a derivation copied elsewhere as it takes it in derivations/."""
+    copy = tmp_path / "mine" / "05_error_dynamics.ipynb"
+    copy.parent.mkdir()
+    shutil.copy(DERIVATIONS / copy.name, copy)
+    lifted = tmp_path / "lifted.ipynb"
+    assert cells.main(["lift", str(copy), "error_pose", "--out", str(lifted), "--url",
+                       "https://example.org/ddmr"]) == 0
+    assert "https://example.org/ddmr/blob/main/derivations/05_error_dynamics.ipynb" in lifted.read_text()
+    exercises.main(["--out", str(tmp_path / "exercises"), str(copy)])
+    assert (tmp_path / "exercises" / copy.name).is_file()
+    write_course(tmp_path / "course", copy)
+    assert (tmp_path / "course" / "source" / copy.stem / copy.name).is_file()
