@@ -5,7 +5,9 @@ Each fig* function takes the run to show, optionally `others` (a sequence of (la
 drawn beside it) and `t_max` (show 0 to t_max only); it returns a matplotlib Figure in the
 project's style (ddmr.plotting), with the values Sec. V quotes (ddmr.paper) marked where they
 belong.  Save with ddmr.plotting.save_figure(fig, name) under the keys of MAIN_FIGURES and
-TRANSIENT_FIGURES (the transient, where every quote lives).
+TRANSIENT_FIGURES (the transient, where every quote lives).  The switch `robot` (a name) draws
+Figs 3-9 for another robot instead: titled with its name, without Sec. V's marks (the command
+line's report, ddmr.report); the paper's notebooks keep them.
 
 What every figure shares: labels in the paper's symbols (mathtext) with units; one legend per
 figure, below its axes (figure_legend); Sec. V's values in three marks that cannot be confused,
@@ -130,11 +132,14 @@ def _window(sim, t_max):
     return sim.t <= (np.inf if t_max is None else t_max)
 
 
-def _title(fig, title, t_max):
+def _title(fig, title, t_max, robot=None):
+    """The figure's title: the paper's "Fig. N: what", or "robot: what" for another robot."""
+    if robot is not None:
+        title = f"{robot}: {title.split(': ', 1)[1]}"
     fig.suptitle(title + ("" if t_max is None else f", 0 to {t_max:g} s"))
 
 
-def _time_plot(sim, others, panels, title, labels, t_max=None, desired=None):
+def _time_plot(sim, others, panels, title, labels, t_max=None, desired=None, robot=None):
     """Panels: (y label, robot signal, reference signal or None); one axes per panel.
 
     labels: (reference, robot) legend labels; t_max: show 0 to t_max only; desired: per panel
@@ -154,7 +159,7 @@ def _time_plot(sim, others, panels, title, labels, t_max=None, desired=None):
             ax.plot(other.t[shown], getattr(other, name)[shown], label=other_label, **_style(i))
         ax.set_ylabel(ylabel)
     axes[-1].set_xlabel(TIME_LABEL)
-    _title(fig, title, t_max)
+    _title(fig, title, t_max, robot)
     return fig, axes
 
 
@@ -165,7 +170,7 @@ def _quoted_time(ax, quote):
     hold_in_view(ax, x=[q["value"]])
 
 
-def fig3_path(sim, others=()):
+def fig3_path(sim, others=(), *, robot=None):
     """Fig. 3: the reference path (x_r, y_r) and the robot's path (x, y).
 
     Parameters
@@ -174,6 +179,9 @@ def fig3_path(sim, others=()):
         The run to show.
     others : sequence of (str, ddmr.simulation.Simulation), optional
         Runs drawn beside it, each with its legend label.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -189,7 +197,7 @@ def fig3_path(sim, others=()):
     ax.set_xlabel(r"$x$ (m)")
     ax.set_ylabel(r"$y$ (m)")
     ax.set_aspect("equal", adjustable="datalim")
-    fig.suptitle("Fig. 3: reference and actual paths")
+    _title(fig, "Fig. 3: reference and actual paths", None, robot)
     figure_legend(fig)
     return fig
 
@@ -199,7 +207,7 @@ def fig3_path(sim, others=()):
 FIG4_INSET = 0.6
 
 
-def fig4_coordinates(sim, others=(), t_max=None):
+def fig4_coordinates(sim, others=(), t_max=None, *, robot=None):
     """Fig. 4: x, y and phi of the robot and of the reference against time; Sec. V's 1.8 s
     marked.  When the view is longer than 4 FIG4_INSET, the heading panel carries an inset of
     its first FIG4_INSET seconds, where the headings start 1 rad apart.
@@ -212,6 +220,9 @@ def fig4_coordinates(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -222,8 +233,8 @@ def fig4_coordinates(sim, others=(), t_max=None):
                                          (r"$\varphi$ (rad)", "phi", "phi_r")],
                            "Fig. 4: reference and actual coordinates",
                            (r"reference $(x_r, y_r, \varphi_r)$", r"robot $(x, y, \varphi)$"),
-                           t_max=t_max)
-    for ax in axes:
+                           t_max=t_max, robot=robot)
+    for ax in axes if robot is None else ():
         _quoted_time(ax, "pose_agreement_time")
     if (sim.t[_window(sim, t_max)][-1]) > 4 * FIG4_INSET:
         start = sim.t <= FIG4_INSET
@@ -241,7 +252,7 @@ def fig4_coordinates(sim, others=(), t_max=None):
     return fig
 
 
-def fig5_linear_velocity(sim, others=(), t_max=None):
+def fig5_linear_velocity(sim, others=(), t_max=None, *, robot=None):
     """Fig. 5: the reference linear velocity v_r, the virtual control v_d and the robot's v.
 
     Parameters
@@ -252,6 +263,9 @@ def fig5_linear_velocity(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -261,12 +275,12 @@ def fig5_linear_velocity(sim, others=(), t_max=None):
     fig, _ = _time_plot(sim, others, [(r"$v$ (m/s)", "v", "v_r")],
                         "Fig. 5: reference, desired and actual linear velocities",
                         (r"reference $v_r$", r"robot $v$"), t_max=t_max,
-                        desired=[("v_d", r"virtual control $v_d$ (18)")])
+                        desired=[("v_d", r"virtual control $v_d$ (18)")], robot=robot)
     figure_legend(fig)
     return fig
 
 
-def fig6_angular_velocity(sim, others=(), t_max=None):
+def fig6_angular_velocity(sim, others=(), t_max=None, *, robot=None):
     """Fig. 6: the reference angular velocity omega_r, the virtual control omega_d and the robot's.
 
     Parameters
@@ -277,6 +291,9 @@ def fig6_angular_velocity(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -286,12 +303,12 @@ def fig6_angular_velocity(sim, others=(), t_max=None):
     fig, _ = _time_plot(sim, others, [(r"$\omega$ (rad/s)", "omega", "omega_r")],
                         "Fig. 6: reference, desired and actual angular velocities",
                         (r"reference $\omega_r$", r"robot $\omega$"), t_max=t_max,
-                        desired=[("omega_d", r"virtual control $\omega_d$ (18)")])
+                        desired=[("omega_d", r"virtual control $\omega_d$ (18)")], robot=robot)
     figure_legend(fig)
     return fig
 
 
-def fig7_control_input(sim, others=(), t_max=None):
+def fig7_control_input(sim, others=(), t_max=None, *, robot=None):
     """Fig. 7: the acceleration input u = (u1, u2) of (27).
 
     Parameters
@@ -302,6 +319,9 @@ def fig7_control_input(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -311,12 +331,13 @@ def fig7_control_input(sim, others=(), t_max=None):
     fig, _ = _time_plot(sim, others, [(r"$u_1$ (m/s$^2$)", "u1", None),
                                       (r"$u_2$ (rad/s$^2$)", "u2", None)],
                         "Fig. 7: the acceleration input $u$",
-                        (None, r"$u = (u_1, u_2)$ of the corrected law (27)"), t_max=t_max)
+                        (None, r"$u = (u_1, u_2)$ of the corrected law (27)"), t_max=t_max,
+                        robot=robot)
     figure_legend(fig)
     return fig
 
 
-def fig8_wheel_torques(sim, others=(), t_max=None):
+def fig8_wheel_torques(sim, others=(), t_max=None, *, robot=None):
     """Fig. 8: the wheel torques tau_R, tau_L of the torque law (11), with Sec. V's quoted
     torques marked at the times it gives them.
 
@@ -328,6 +349,9 @@ def fig8_wheel_torques(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -343,18 +367,19 @@ def fig8_wheel_torques(sim, others=(), t_max=None):
         ax.plot(other.t[shown], other.tau_R[shown], label=rf"$\tau_R$, {label}", **style)
         ax.plot(other.t[shown], other.tau_L[shown], label=rf"$\tau_L$, {label}",
                 **{**style, "linestyle": "--"})
-    quoted = [q for q in PAPER_QUOTES.values() if q["figure"] == 8]
-    times, values = [q["time"] for q in quoted], [q["value"] for q in quoted]
-    ax.plot(times, values, label="Sec. V's quoted torques", **QUOTED)
-    hold_in_view(ax, times, values)
+    if robot is None:
+        quoted = [q for q in PAPER_QUOTES.values() if q["figure"] == 8]
+        times, values = [q["time"] for q in quoted], [q["value"] for q in quoted]
+        ax.plot(times, values, label="Sec. V's quoted torques", **QUOTED)
+        hold_in_view(ax, times, values)
     ax.set_xlabel(TIME_LABEL)
     ax.set_ylabel(r"$\tau$ (N m)")
-    _title(fig, "Fig. 8: wheel torques", t_max)
+    _title(fig, "Fig. 8: wheel torques", t_max, robot)
     figure_legend(fig)
     return fig
 
 
-def fig9_tracking_errors(sim, others=(), t_max=None):
+def fig9_tracking_errors(sim, others=(), t_max=None, *, robot=None):
     """Fig. 9: the robot-frame tracking errors x_e, y_e, phi_e of (14), with Sec. V's quoted
     largest errors (a size printed without a sign drawn on the side of the run's extreme) and
     its 2 s.
@@ -367,6 +392,9 @@ def fig9_tracking_errors(sim, others=(), t_max=None):
         Runs drawn beside it, each with its legend label.
     t_max : float, optional
         Show 0 to t_max (s) only; default the whole run.
+    robot : str, optional
+        Draw the figure for this robot (its name in the title), without Sec. V's marks; by
+        default the paper's figure.
 
     Returns
     -------
@@ -376,8 +404,9 @@ def fig9_tracking_errors(sim, others=(), t_max=None):
     fig, axes = _time_plot(sim, others, [(r"$x_e$ (m)", "x_e", None), (r"$y_e$ (m)", "y_e", None),
                                          (r"$\varphi_e$ (rad)", "phi_e", None)],
                            "Fig. 9: tracking errors $q_e$ in the robot frame, (14)",
-                           (None, r"robot, $q_e = (x_e, y_e, \varphi_e)$ of (14)"), t_max=t_max)
-    for ax, name, quote in zip(axes, ("x_e", "y_e", "phi_e"),
+                           (None, r"robot, $q_e = (x_e, y_e, \varphi_e)$ of (14)"), t_max=t_max,
+                           robot=robot)
+    for ax, name, quote in zip(axes if robot is None else (), ("x_e", "y_e", "phi_e"),
                                ("max_x_error", "max_y_error", "max_phi_error")):
         q = PAPER_QUOTES[quote]
         values = getattr(sim, name)
