@@ -23,7 +23,7 @@ import sys
 from .files import atomic_path
 
 __all__ = ["MARKER", "EXIT_BAD_INPUT", "OutputFolderError", "published_figures", "output_folder",
-           "write_files", "progress", "parser", "main"]
+           "write_files", "progress", "parser", "NO_FILE", "write_report", "main"]
 
 #: The file that marks a folder as a report of `ddmr run`: only such a folder (or an empty one)
 #: is written into.
@@ -201,9 +201,35 @@ def parser():
     return top
 
 
+#: What a run without a robot file is called in its report.
+NO_FILE = "Table I in Sec. V's scenario (no robot file)"
+
+
+def write_report(folder, report):
+    """Write a ddmr.report.Report into a folder output_folder() accepted: MARKER, the key
+    numbers, report.md and report.html (write_files), then Figs 3-9 as SVG and PNG
+    (ddmr.plotting.save_figure, atomic too).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    from .plotting import save_figure
+
+    written = write_files(folder, {
+        "key_numbers.json": lambda path: path.write_text(report.key_numbers_json()),
+        "report.md": lambda path: path.write_text(report.markdown(folder) + "\n"),
+        "report.html": lambda path: path.write_text(report.html(folder))})
+    for stem, fig in report.figures.items():
+        written += save_figure(fig, stem, folder)
+    return written
+
+
 def main(argv=None):
-    """Run the command line; return its exit status (0, or EXIT_BAD_INPUT with one line on
-    stderr).
+    """Run the command line; return its exit status: 0; EXIT_BAD_INPUT for a bad file, --out or
+    command line; 1 for a run that blew up (ddmr.layout.SimulationError); 130 if interrupted.
+    Each failure is one line on stderr, and then nothing is written.
 
     Parameters
     ----------
@@ -214,20 +240,24 @@ def main(argv=None):
 
     args = parser().parse_args(argv)
     try:
-        robot = read_robot_file(args.robot) if args.robot else robot_from_tables({})
+        robot = read_robot_file(args.robot) if args.robot else robot_from_tables({}, NO_FILE)
         folder = output_folder(args.out)
     except (RobotFileError, OutputFolderError) as error:
         print(f"ddmr run: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    from .report import make_report
+    from .layout import SimulationError
+    from .report import STEPS, make_report
 
     try:
-        with progress(len(REPORT_STEPS)) as step:
-            files = make_report(robot, step)
-            write_files(folder, files)
+        with progress(len(STEPS)) as step:
+            report = make_report(robot, step)
+            write_report(folder, report)
+    except SimulationError as error:
+        print(f"ddmr run: {robot.name}: the run failed: {error}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("ddmr run: interrupted; every file in DIR is whole (the old one or the new one)",
               file=sys.stderr)
         return 130
-    print(f"ddmr run: the report of {robot.name} is in {folder}")
+    print(f"ddmr run: the report of {robot.name} is in {folder} (report.md, report.html)")
     return 0
