@@ -61,6 +61,7 @@ mjcf              the robot on a floor for MuJoCo, without MuJoCo
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
 verdicts          a robot's verdicts: stability hypotheses, torques, friction, settling
 report            a robot's report: its run, key numbers, figures and verdicts
+explorer          sliders over a robot's gains, heading error and mu (ipywidgets)
 cli               the command line: ddmr run [ROBOT.toml] --out DIR
 __main__          python -m ddmr: the command line
 """

@@ -157,6 +157,7 @@ WRITTEN = {
     "extensions/07_contact_physics.ipynb": _figures(
         "ext_contact_open_loop", "ext_contact_closed_loop", "ext_contact_friction")
     + ("contact_physics.json",),
+    "extensions/08_your_robot.ipynb": _figures("ext_your_robot"),
 }
 NOTEBOOK_FOLDERS = ("derivations", "reproduce", "extensions")
 
