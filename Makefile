@@ -7,7 +7,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 NOTEBOOKS = $(sort $(wildcard derivations/*.ipynb)) $(sort $(wildcard reproduce/*.ipynb)) $(sort $(wildcard extensions/*.ipynb))
 
-.PHONY: reproduce test test-unit bench book test-book pdf test-pdf mutate exercises course format generate clean-venv python-version
+.PHONY: reproduce test test-unit bench book test-book pdf test-pdf test-lab mutate exercises course format generate clean-venv python-version
 
 # The interpreter is checked first, in one line: the floor is pyproject's requires-python (the pin
 # that needs it is soupsieve==4.1.4: Python >= 3.11.5; Debian bookworm's 3.11.2 cannot install it).
@@ -93,6 +93,13 @@ test-pdf: pdf
 	@command -v pdftotext >/dev/null || { echo "make test-pdf needs pdftotext: install Debian's" \
 		"package 'poppler-utils' (apt-get install -y poppler-utils)" >&2; exit 1; }
 	BOOK_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q -p no:nbval book/tests/test_pdf.py
+
+# extensions/08's sliders in a real JupyterLab, in Chromium: the test starts a server on
+# 127.0.0.1 (a token, a temporary copy of the notebook) and stops it (about 30 s).  The file's
+# name keeps it out of `make test`.
+test-lab: $(STAMP)
+	$(CHECK_CHROMIUM)
+	LAB_CHROMIUM="$(CHROMIUM)" $(PY) -m pytest -q -p no:nbval tests/lab/lab_your_robot.py
 
 # Mutation testing of the derivations: each mutation of ddmr or of a printed equation,
 # in a temporary copy, must be caught by an assert in its own section's notebook (< 10 min).
