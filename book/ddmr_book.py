@@ -74,7 +74,7 @@ PARTS = (
     ("Reproduction: Sec. V", ["/book/results", "/reproduce/*"]),
     ("Beyond the paper", ["/book/beyond", "/extensions/*", "/book/contact_physics"]),
     ("Errata", ["Errata to the paper </paper_errata>"]),
-    ("Using it", ["/book/course", "/book/every_machine", "/book/performance",
+    ("Using it", ["/book/your_robot", "/book/course", "/book/every_machine", "/book/performance",
                   "/book/errors_and_limits"]),
     ("For maintainers", ["The repository's README </README>", "Contributing </CONTRIBUTING>",
                          "Changelog </CHANGELOG>", "Benchmarks </benchmarks/README>"]),

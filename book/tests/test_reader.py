@@ -198,7 +198,7 @@ STUBS = {"README.md": "# The README\n", "paper_errata.md": f"# Errata\n\n{EVIDEN
          "CHANGELOG.md": "# Changelog\n",
          **{f"book/{page}.md": f"# {page}\n" for page in (
              "results", "beyond", "contact_physics", "course", "every_machine", "performance",
-             "errors_and_limits")},
+             "errors_and_limits", "your_robot")},
          "derivations/steps.md": "# Steps\n\nThe index of steps.\n"}
 
 
@@ -314,7 +314,7 @@ NOTEBOOKS = sorted(p.relative_to(REPO).as_posix() for folder in ("derivations", 
 #: mixed cells (into a checks cell of their own, tagged `checks` or of asserts and imports only)
 #: removes.  Each is an expected failure, and a strict one: once its notebook shows no assert, the
 #: test fails until its name is removed here, so the list only shrinks.
-ASSERTS_STILL_SHOWN = set(NOTEBOOKS)
+ASSERTS_STILL_SHOWN = set(NOTEBOOKS) - {"extensions/08_your_robot.ipynb"}   # new: none shown
 
 
 def shown_asserts(notebook) -> int:
