@@ -33,6 +33,7 @@ layout            the loop's state, reference values, generated code's arguments
 parameters        Table I (TABLE_I), RobotParameters, the one robot check
 symbols           the SymPy symbols shared by every derivation
 scenario          Sec. V's reference and start (Start), stated once
+expressions       a reference given by expressions of t, read by a whitelist grammar
 paper             the numbers and shapes Sec. V quotes, typed once as printed
 kinematics        positions, constraints Lambda (4), velocity maps S (6), A or C
 dynamics          Lagrange's equations (8)-(9), reduced model (10), torque law (11)
@@ -46,6 +47,7 @@ generated         the loop's generated functions, written by codegen (never edit
 numeric           the one numeric layer: the model and the law as fast functions
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
 simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate()
+robot_file        the reader's robot file (TOML): robot, gains, reference, start
 stability         the loop near e = 0: its monodromy matrix, Floquet multipliers
 region            the strict Lyapunov function near e = 0 and the region it proves
 metrics           run metrics: extremes, settling times
@@ -58,6 +60,11 @@ animation         the robot to scale, moving: a byte-stable GIF (matplotlib)
 schematic         the robot from ddmr's geometry: the lost Fig. 1 (matplotlib)
 mjcf              the robot on a floor for MuJoCo, without MuJoCo
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
+verdicts          a robot's verdicts: stability hypotheses, torques, friction, settling
+report            a robot's report: its run, key numbers, figures and verdicts
+explorer          sliders over a robot's gains, heading error and mu (ipywidgets)
+cli               the command line: ddmr run [ROBOT.toml] --out DIR
+__main__          python -m ddmr: the command line
 """
 import importlib
 import pathlib
