@@ -86,7 +86,13 @@ def _prose(app, what, name, obj, options, lines):
     so are no others: napoleon would read a constant's "what: more" as its type (_kept)."""
     numpydoc = any(_NUMPYDOC_SECTION.match(a.strip()) and set(b.strip()) == {"-"}
                    for a, b in zip(lines, lines[1:]))
-    if numpydoc or not any(line.strip() for line in lines):
+    if numpydoc:
+        # napoleon reads the sections; the text stays plain, so a bar (|eps|, a norm) is escaped:
+        # reStructuredText would read it as a substitution.
+        lines[:] = [line if line.lstrip().startswith(">>>") else line.replace("|", "\\|")
+                    for line in lines]
+        return
+    if not any(line.strip() for line in lines):
         return
     out, paragraph = [], []
     for line in [*lines, ""]:
