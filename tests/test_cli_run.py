@@ -131,7 +131,11 @@ def test_another_robot_agrees_with_an_independent_simulation(tmp_path, capsys):
     independent = loop.run((-0.2, 0.0, 0.3, 0.0, 0.0, 0.0, 0.0, -1.0), 12.0).key_numbers()
     independent["floquet_spectral_radius"], independent["floquet_slowest_exponent"] = \
         loop.floquet(2 * math.pi)
-    assert set(independent) == set(written)
+    # Every key the independent loop computes is written; the others (the proof's constants and
+    # radii, defined for Sec. V's reference) are null here, each with its reason.
+    assert set(independent) <= set(written)
+    for key in set(written) - set(independent):
+        assert written[key]["value"] is None and "(null: " in written[key]["definition"], key
     for key, expected in independent.items():
         value = written[key]["value"]
         assert written[key]["paper_value"] is None
