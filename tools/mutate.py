@@ -447,9 +447,8 @@ def check_targets(root: pathlib.Path, rows) -> list[str]:
 def _prepare(folder: pathlib.Path, mutation: Mutation | None):
     """A copy of ddmr and of the notebooks in `folder`, with the mutation applied."""
     shutil.copytree(ROOT / "ddmr", folder / "ddmr", ignore=shutil.ignore_patterns("__pycache__"))
-    # a checkout's marks, so that the notebooks' figures land in the copy (ddmr.plotting.figures_dir)
+    # the notebooks' figures land in the copy's figures/ (_run sets DDMR_FIGURES_DIR)
     (folder / "figures").mkdir()
-    shutil.copy(ROOT / "paper_errata.md", folder)
     (folder / DERIVATIONS).mkdir()
     for rel in NB.values():
         shutil.copy(ROOT / rel, folder / rel)
@@ -530,9 +529,11 @@ def _died(process, stderr: str) -> dict:
 
 def _run(folder: pathlib.Path, key: str, steps=(), timeout=TIMEOUT) -> list[dict]:
     """The outcome of running notebook `key` in the copy (or of each of its `steps`)."""
-    # the mutated ddmr's generated functions are cached in the copy, not beside the real ones
+    # the mutated ddmr differs from the sources of its generated module, so it builds its
+    # functions in memory; whatever a notebook writes lands in the copy, never in the user's
+    # DDMR_FIGURES_DIR (ddmr.plotting.figures_dir)
     env = dict(os.environ, PYTHONPATH=str(folder), MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1",
-               DDMR_CACHE_DIR=str(folder / ".ddmr-cache"))
+               DDMR_FIGURES_DIR=str(folder / "figures"))
     command = ([sys.executable, "-c", RUNNER, str(folder / NB[key]), str(folder)] if not steps else
                [sys.executable, "-c", STEP_RUNNER, str(folder / NB[key]), str(ROOT / "tools"), *steps])
     count = max(len(steps), 1)
