@@ -453,15 +453,32 @@ PARAMETERS = DERIVATIONS / "00_parameters.ipynb"  # no graded step: its course b
 
 
 def write_course(folder, *notebooks, check=True):
-    done = subprocess.run([sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(folder),
-                           *map(str, notebooks or (PARAMETERS,))],
-                          capture_output=True, text=True, timeout=600,
-                          env=dict(os.environ, DDMR_FIGURES_DIR=str(folder / "figures")))
+    """tools/course.py --out folder NOTEBOOKS (00_parameters by default), run in this process as
+    its command line runs it: (returncode, stdout, stderr) of a SystemExit as the interpreter
+    gives them.  In process, not a fresh interpreter: SymPy and nbgrader are imported once, and
+    a course written again costs milliseconds (test_the_command_lines_print_no_traceback runs
+    the real command lines)."""
+    out, err, code = io.StringIO(), io.StringIO(), 0
+    saved = os.environ.get("DDMR_FIGURES_DIR")
+    os.environ["DDMR_FIGURES_DIR"] = str(folder / "figures")
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = course.main(["--out", str(folder), *map(str, notebooks or (PARAMETERS,))]) or 0
+    except SystemExit as stop:  # sys.exit(message): the message on stderr, status 1
+        code = stop.code if isinstance(stop.code, int) else 1
+        if isinstance(stop.code, str):
+            err.write(stop.code + "\n")
+    finally:
+        if saved is None:
+            del os.environ["DDMR_FIGURES_DIR"]
+        else:
+            os.environ["DDMR_FIGURES_DIR"] = saved
+    done = subprocess.CompletedProcess(["tools/course.py"], code, out.getvalue(), err.getvalue())
     assert not check or done.returncode == 0, done.stderr
     return done
 
 
-@pytest.mark.slow  # each write_course is a fresh interpreter importing SymPy and nbgrader
+@pytest.mark.slow  # nbgrader creates the course's gradebook: about 5 s
 def test_an_existing_course_keeps_its_own_config(tmp_path):
     folder = tmp_path / "course"
     folder.mkdir()
