@@ -310,13 +310,6 @@ def test_in_the_browser_the_caption_math_is_typeset(tiny_book, page):
 
 NOTEBOOKS = sorted(p.relative_to(REPO).as_posix() for folder in ("derivations", "reproduce", "extensions")
                    for p in (REPO / folder).glob("*.ipynb"))
-#: Notebooks that still show asserts: cells that assert and also compute, which the splitting of
-#: mixed cells (into a checks cell of their own, tagged `checks` or of asserts and imports only)
-#: removes.  Each is an expected failure, and a strict one: once its notebook shows no assert, the
-#: test fails until its name is removed here, so the list only shrinks.
-ASSERTS_STILL_SHOWN = {
-    p for p in NOTEBOOKS if not p.startswith("derivations/")
-} - {"extensions/08_your_robot.ipynb"}  # 08 was written with none shown
 
 
 def shown_asserts(notebook) -> int:
@@ -342,7 +335,5 @@ def test_shown_asserts_counts_what_the_reader_leaves_in_view():
 @pytest.mark.parametrize("path", NOTEBOOKS)
 def test_every_assert_is_folded(path):
     shown = shown_asserts(nbformat.read(REPO / path, as_version=4))
-    if path in ASSERTS_STILL_SHOWN:
-        assert shown, f"{path} shows no assert any more: remove it from ASSERTS_STILL_SHOWN"
-        pytest.xfail(f"{path} shows {shown} asserts in cells that also compute")
-    assert shown == 0, f"{path} shows {shown} asserts outside its folded checks"
+    assert shown == 0, (f"{path} shows {shown} asserts outside its folded checks: move them into "
+                        "a checks cell (tagged `checks`) after the cell that computes")
