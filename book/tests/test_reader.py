@@ -337,3 +337,10 @@ def test_every_assert_is_folded(path):
     shown = shown_asserts(nbformat.read(REPO / path, as_version=4))
     assert shown == 0, (f"{path} shows {shown} asserts outside its folded checks: move them into "
                         "a checks cell (tagged `checks`) after the cell that computes")
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS)
+def test_every_caption_follows_its_figure(path):
+    # a checks cell goes after the caption of the figure its cell draws, not between them
+    _, problems = ddmr_book.reader_view(nbformat.read(REPO / path, as_version=4))
+    assert problems == [], f"{path}: {problems}"
