@@ -91,7 +91,7 @@ def of_type(name, value, kind, example=""):
     return value
 
 
-def real(name, value, low=0.0, strict=True, allow_inf=False):
+def real(name, value, low=0.0, strict=True, allow_inf=False, arrays=True):
     """value, if it is a finite real number > low: the one check of a real number in ddmr.
 
     Parameters
@@ -106,6 +106,9 @@ def real(name, value, low=0.0, strict=True, allow_inf=False):
         Whether value must exceed low (True, the default) or may equal it.
     allow_inf : bool, optional
         Accept +-inf (then only NaN is refused as not a number).
+    arrays : bool, optional
+        Accept an array of one or more dimensions (the form of a value over the runs of a batch);
+        False where one number goes (a 0-d array counts as a number).
 
     Returns
     -------
@@ -130,8 +133,17 @@ def real(name, value, low=0.0, strict=True, allow_inf=False):
     Traceback (most recent call last):
     ...
     ValueError: R[1] must be finite and > 0, got nan
+    >>> real("k1", np.array([5.0, 6.0]), arrays=False)
+    Traceback (most recent call last):
+    ...
+    ValueError: k1 must be one real number, not an array of shape (2,), got array([5., 6.])
     """
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]   # a 0-d array is a number
     array = isinstance(value, np.ndarray)
+    if array and not arrays:
+        raise ValueError(f"{name} must be one real number, not an array of shape {value.shape}, "
+                         f"got {value!r}")
     if not array and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
@@ -154,7 +166,8 @@ def real(name, value, low=0.0, strict=True, allow_inf=False):
 
 
 def positive(name, value):
-    """value as a float, if it is a finite real number > 0 (real() with its defaults).
+    """value as a float, if it is one finite real number > 0 (real() with its defaults, no
+    array).
 
     Parameters
     ----------
@@ -182,7 +195,7 @@ def positive(name, value):
     ...
     ValueError: step must be > 0, got 0
     """
-    return real(name, value)
+    return real(name, value, arrays=False)
 
 
 def in_range(name, value, bounds):

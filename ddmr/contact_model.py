@@ -284,7 +284,7 @@ class ContactRun:
 
     def slipping(self, threshold=SLIP_SPEED):
         """Per sample: True where a wheel's slip speed exceeds threshold (m/s)."""
-        return np.any(self.slip_speed() > checks.real("threshold", threshold), axis=1)
+        return np.any(self.slip_speed() > checks.real("threshold", threshold, arrays=False), axis=1)
 
     def slip_duration(self, threshold=SLIP_SPEED):
         """Time (s) during which a wheel slips: the number of slipping samples times the step."""
@@ -397,7 +397,7 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     """
     _check_sampled(like)
     if torque_limit is not None:
-        torque_limit = checks.real("torque_limit", torque_limit)
+        torque_limit = checks.real("torque_limit", torque_limit, arrays=False)
     n = _samples(like, t_final)
     start = like.start if start is None else checks.of_type(
         "start", start, Start, "such as dataclasses.replace(like.start, pose=(0.01, 0.0, 0.0))")

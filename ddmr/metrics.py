@@ -6,6 +6,7 @@ settle_margin(values, ...)       how far inside (< 0) or outside the settling ba
 settle_time(run, ...)            the time after which the run (or each run of a batch) stays
                                  inside the band
 signal_at(sim, name, t)          a state or signal of a run at any time inside it
+full_record(sim)                 the run on a grid over its whole span, as the metrics read it
 
 A run is a ddmr.simulation.Simulation (a batch: ddmr.batch.BatchResult); phi_e is the heading
 error modulo 2 pi.
@@ -16,10 +17,11 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .checks import positive
-from .simulation import evaluate
+from .layout import SIGNAL_NAMES, STATE_NAMES
+from .simulation import MAX_OUTPUT_POINTS, OUTPUT_STEP, evaluate, make_simulation, output_grid
 
-__all__ = ["SETTLE_POSITION", "SETTLE_HEADING", "PEAK_WINDOW", "signal_at", "grid_extreme",
-           "signed_extreme", "settle_margin", "settle_time"]
+__all__ = ["SETTLE_POSITION", "SETTLE_HEADING", "PEAK_WINDOW", "signal_at", "full_record",
+           "grid_extreme", "signed_extreme", "settle_margin", "settle_time"]
 
 #: The settling criterion of the key numbers: position error below 2 cm, heading error below
 #: 0.02 rad, for the rest of the run.
@@ -65,6 +67,62 @@ def signal_at(sim, name, t):
     return float(evaluate(sim, [t])[name][0])
 
 
+def full_record(sim):
+    """The run as its metrics read it: on a grid from t = 0 to its end, no coarser than
+    simulate()'s default (OUTPUT_STEP; at most MAX_OUTPUT_POINTS points).
+
+    A grid can miss what the metrics look for: a peak between two output times (the right
+    torque's, 2.117 N m at 0.100 s, on a grid of 1 s steps), or everything before the first
+    output time (a run recorded from t = 5 s "settles" at 0).  So a run with a dense output
+    recorded on a coarser grid, or on part of its span, is evaluated on the default grid from its
+    dense output; a run without one (sampled, at the solver's steps, MuJoCo's) is its own record.
+
+    Parameters
+    ----------
+    sim : ddmr.simulation.Simulation
+        The run.
+
+    Returns
+    -------
+    ddmr.simulation.Simulation
+        sim itself if its grid is such a grid (or it has no dense output), else the same run on
+        simulation.output_grid(t_final).
+
+    Raises
+    ------
+    ValueError
+        Naming its span, for a run with no dense output whose record does not start at t = 0:
+        nothing says what it did before.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ddmr.simulation import simulate
+    >>> coarse = simulate(t_final=1.0, t_eval=np.linspace(0.0, 1.0, 3))
+    >>> full = full_record(coarse)
+    >>> full.t.size, round(float(full.tau_R.max()), 3)
+    (1001, 2.117)
+    >>> full_record(full) is full
+    True
+    """
+    first, last = sim.span
+    if sim.solution is None:
+        if first != 0.0:
+            raise ValueError(f"the run is recorded on [{first:g}, {last:g}] s, not from t = 0, and "
+                             f"has no dense output: its metrics (values at 0, extremes, settling) "
+                             f"need the record from 0")
+        return sim
+    steps = min(max(1, round(last / OUTPUT_STEP)), MAX_OUTPUT_POINTS - 1)
+    t = sim.t
+    if t[0] == 0.0 and abs(t[-1] - last) <= 1e-12 * last \
+            and np.max(np.diff(t)) <= last / steps * (1 + 1e-9):
+        return sim
+    grid = output_grid(last) if steps == round(last / OUTPUT_STEP) else np.linspace(0.0, last, steps + 1)
+    values = evaluate(sim, grid)
+    return make_simulation(grid, [values[n] for n in STATE_NAMES], [values[n] for n in SIGNAL_NAMES],
+                           sim.params, sim.reference, sim.start, sim.loop, sim.settings, sim.solution)
+
+
 def grid_extreme(t, values):
     """(t, value) at the grid point where |values| is largest."""
     i = int(np.argmax(np.abs(values)))
@@ -75,8 +133,10 @@ def signed_extreme(sim, name, t_max=None, sign=None):
     """(t, value) where |signal `name`| is largest: the grid maximum, refined on the dense output.
 
     t_max: look only at t <= t_max; sign=1: the largest value instead of the largest magnitude.
-    A sampled or plotted run (no dense output) is not refined: its grid is what it has.
+    A sampled or plotted run (no dense output) is not refined: its grid is what it has; a run
+    with one is read on its full_record() (so a peak between coarse output times is found).
     """
+    sim = full_record(sim)
     keep = sim.t <= (np.inf if t_max is None else t_max)
     grid = getattr(sim, name)[keep]
     size = (lambda val: val) if sign == 1 else abs
@@ -118,19 +178,30 @@ def settle_time(run, position=SETTLE_POSITION, heading=SETTLE_HEADING):
         margin between samples for a sampled run.  For a batch: an array over runs, by linear
         interpolation between output times, NaN for a run that ends outside the band or diverged.
 
+        One run is read on its full_record(): from t = 0 and between coarse output times.
+
     Raises
     ------
     ValueError
-        If position or heading is not a finite number > 0.
+        If position or heading is not a finite number > 0, or the run (a batch, a run with no
+        dense output) is recorded from a time other than 0, naming it.
 
     Examples
     --------
+    >>> import numpy as np
     >>> from ddmr.simulation import simulate
     >>> round(settle_time(simulate()), 3)
+    1.616
+    >>> round(settle_time(simulate(t_eval=np.linspace(5.0, 10.0, 6))), 3)   # recorded from 5 s
     1.616
     """
     position, heading = positive("position", position), positive("heading", heading)
     one = hasattr(run, "solution")
+    if one:
+        run = full_record(run)
+    elif run.t[0] != 0.0:
+        raise ValueError(f"the batch is recorded on [{run.t[0]:g}, {run.t[-1]:g}] s, not from t = 0: "
+                         f"its settling times need the record from 0")
     errors = {n: np.atleast_2d(getattr(run, n) if one else run[n]) for n in ("x_e", "y_e", "phi_e")}
     margin = settle_margin(errors, position, heading)
     last, times = _last_exit(run.t, margin)

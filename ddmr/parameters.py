@@ -53,8 +53,8 @@ class RobotParameters:
     Raises
     ------
     ValueError
-        If a field is not a finite real number > 0 (d: >= 0), naming it, or if a derived
-        quantity would overflow.
+        If a field is not one finite real number > 0 (d: >= 0; an array is refused), naming it,
+        or if a derived quantity would overflow.
 
     Examples
     --------
@@ -84,8 +84,10 @@ class RobotParameters:
 
     def __post_init__(self):
         for name in _POSITIVE + _NON_NEGATIVE:
-            # any real number (int, float, numpy's, Fraction) is stored as a float
-            object.__setattr__(self, name, real(name, getattr(self, name), strict=name in _POSITIVE))
+            # any real number (int, float, numpy's, Fraction) is stored as a float; one robot
+            # holds no arrays (ddmr.batch takes fields over runs as a mapping of arrays)
+            object.__setattr__(self, name, real(name, getattr(self, name), strict=name in _POSITIVE,
+                                                arrays=False))
         for name in ("m", "I", "I_C"):   # the derived quantities the model is built from
             try:
                 derived = getattr(self, name)

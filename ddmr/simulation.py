@@ -29,7 +29,7 @@ from .parameters import TABLE_I, robot_parameters
 from .scenario import T_FINAL, Start, paper_reference
 
 __all__ = ["DERIVATIVES", "METHODS", "RTOL", "ATOL", "RTOL_RANGE", "ATOL_RANGE", "MAX_RHS",
-           "MAX_OUTPUT_POINTS", "OUTPUT_STEP", "PLANT_STEP", "Solver", "Sampling", "Simulation",
+           "MAX_OUTPUT_POINTS", "MAX_PLANT_STEPS", "OUTPUT_STEP", "PLANT_STEP", "output_grid", "Solver", "Sampling", "Simulation",
            "simulate", "simulate_sampled", "evaluate"]
 
 #: The methods simulate() accepts (solve_ivp's): DOP853 (Dormand-Prince 8(5,3)) by default, as
@@ -64,6 +64,11 @@ OUTPUT_STEP = 1e-3
 DERIVATIVES = ("exact", "backward")
 #: Largest plant step (s) inside one sample of simulate_sampled (RK4 substeps).
 PLANT_STEP = 1e-3
+#: The most RK4 steps of the plant simulate_sampled() takes (samples times substeps), checked
+#: before it starts: as many as the samples of its longest run at one substep each (a substep
+#: costs about 0.1 ms, so the bound is a few minutes, not a hang; a tiny plant_step would
+#: otherwise make each sample take hours).
+MAX_PLANT_STEPS = MAX_OUTPUT_POINTS - 1
 
 
 # --- the options ----------------------------------------------------------------------------------
@@ -111,10 +116,14 @@ class Solver:
         choice("method", self.method, METHODS)
         for name, value in (("rtol", in_range("rtol", self.rtol, RTOL_RANGE)),
                             ("atol", in_range("atol", self.atol, ATOL_RANGE)),
-                            ("max_step", real("max_step", self.max_step, allow_inf=True)),
-                            ("max_rhs", int(positive("max_rhs", self.max_rhs))),
+                            ("max_step", real("max_step", self.max_step, allow_inf=True,
+                                              arrays=False)),
+                            ("max_rhs", positive("max_rhs", self.max_rhs)),
                             ("state_limit", positive("state_limit", self.state_limit))):
             object.__setattr__(self, name, value)
+        if self.max_rhs < 1 or self.max_rhs != int(self.max_rhs):   # a count (it divides)
+            raise ValueError(f"max_rhs must be a whole number >= 1, got {self.max_rhs!r}")
+        object.__setattr__(self, "max_rhs", int(self.max_rhs))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -240,6 +249,15 @@ class Simulation:
     loop: LoopConfig
     settings: dict
     solution: object = None
+
+    @property
+    def span(self):
+        """(start, end) of the times the run can give values at (s): with a dense output, from 0
+        to settings["t_final"], whatever part of it the grid ``t`` records; else the grid's
+        first and last times."""
+        if self.solution is None:
+            return float(self.t[0]), float(self.t[-1])
+        return 0.0, float(self.settings.get("t_final", self.t[-1]))
 
     def state(self):
         """The states as an array of shape (len(t), 10), columns in STATE_NAMES order."""
@@ -416,11 +434,11 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, *, star
     t_final, s0 = _checked(params, reference, t_final, start, loop)
     of_type("solver", solver, Solver, "such as Solver(method='Radau')")
     steps = isinstance(t_eval, str) and t_eval == "steps"
-    t_eval = None if steps else _output_grid(t_final, t_eval)
+    t_eval = None if steps else output_grid(t_final, t_eval)
 
     functions = _functions(params, loop)
     gains = max(params.k1, params.k2, params.k3, params.k4)
-    rhs = _right_hand_side(functions, reference, solver.max_rhs, gains)
+    rhs = _right_hand_side(functions, reference, solver, t_final, gains)
 
     def too_large(t, s):
         return solver.state_limit - max(map(abs, s))
@@ -445,8 +463,21 @@ def simulate(params=TABLE_I, reference=paper_reference, t_final=T_FINAL, *, star
                            None if steps else sol.sol)
 
 
-def _output_grid(t_final, t_eval):
-    """The output times: t_eval checked, or a grid of step at most OUTPUT_STEP ending at t_final."""
+def output_grid(t_final, t_eval=None):
+    """simulate()'s output times: t_eval checked, or by default a grid from 0 to t_final of
+    round(t_final / OUTPUT_STEP) equal steps (one at least).
+
+    Raises
+    ------
+    ValueError
+        If t_eval is not increasing finite times in [0, t_final], or the grid would have more
+        than MAX_OUTPUT_POINTS points.
+
+    Examples
+    --------
+    >>> output_grid(0.0105)[[1, -1]]
+    array([0.00105, 0.0105 ])
+    """
     if t_eval is None:
         grid_size("the output step", t_final, OUTPUT_STEP, MAX_OUTPUT_POINTS)
         return np.linspace(0.0, t_final, max(1, round(t_final / OUTPUT_STEP)) + 1)
@@ -463,31 +494,49 @@ def _output_grid(t_final, t_eval):
     return t_eval
 
 
-def _too_much_work(t, calls, gains):
-    """Why the right-hand side was called more than `calls` times by time t.  An explicit method
-    on a loop made stiff by its gains needs steps of about 1/gains (a dozen calls each); calls far
-    closer together than that mean that something else, the state or the reference, changes that
-    fast, and then the gains are not blamed."""
-    why = f"more than MAX_RHS = {calls} evaluations of the right-hand side"
-    if t / calls * gains >= 1e-3:
-        return f"{why}; the loop is probably stiff (its largest gain is {gains:g} 1/s): try " \
+#: Gains (1/s) from which a loop is called stiff for an explicit method: its steps are held at
+#: about 1/gain by stability, where Sec. V's reference needs steps of about 0.04 s at the main
+#: scenario's tolerances (about 3000 evaluations in 10 s with Table I's gains of 5 and 10).
+_STIFF_GAINS = 1e3
+
+
+def _too_much_work(t, calls, gains, solver, t_final):
+    """Why the right-hand side was called more than `calls` times by time t: what was exceeded,
+    how far the run got and what to change.  The steps were held by max_step if the run time per
+    evaluation is within 20 of it (DOP853 spends 12 evaluations a step); by large gains (an
+    explicit method on a stiff loop needs steps of about 1/gains); by something else, the state
+    or the reference, if evaluations are far closer together than the gains' time scale; else
+    the run is long for max_rhs."""
+    each = t / calls   # run time per evaluation
+    why = f"more than max_rhs = {calls} evaluations of the right-hand side, {each:.2g} s of run " \
+          f"time each"
+    if t > 0:
+        why += f" (at that rate the run to t_final = {t_final:g} s needs about {calls * t_final / t:.2g})"
+    if 20 * each >= solver.max_step:
+        return f"{why}: max_step = {solver.max_step:g} s holds the steps; raise max_step or max_rhs"
+    if each * gains < 1e-3:
+        return f"{why}, far less than the gains' time scale 1/k = {1 / gains:.2g} s: not the gains " \
+               f"but the state or the reference changes this fast"
+    if gains >= _STIFF_GAINS and solver.method in ("DOP853", "RK45"):
+        return f"{why}: the loop is stiff (its largest gain is {gains:g} 1/s; from " \
+               f"{_STIFF_GAINS:g} an explicit method's steps are held by stability): try " \
                f"method='Radau' or smaller gains"
-    return f"{why}, {t / calls:.2g} s of run time each, far less than the gains' time scale " \
-           f"1/k = {1 / gains:.2g} s: not the gains but the state or the reference changes this fast"
+    return f"{why}: the run is long for max_rhs; raise Solver(max_rhs=...) above that, or " \
+           f"shorten t_final"
 
 
-def _right_hand_side(functions, reference, max_rhs, gains):
+def _right_hand_side(functions, reference, solver, t_final, gains):
     """solve_ivp's f(t, s) from the generated closed loop, with every call checked and counted
-    (gains: the largest gain, to say why max_rhs was reached)."""
+    (gains: the largest gain, to say why solver.max_rhs was reached)."""
     field, parameters = functions.scalar.field, functions.arguments.stage + functions.arguments.nu
     isfinite = math.isfinite
-    calls = 0
+    calls, max_rhs = 0, solver.max_rhs
 
     def rhs(t, s):
         nonlocal calls
         calls += 1
         if calls > max_rhs:
-            raise SimulationError(describe(t, s, _too_much_work(t, max_rhs, gains)))
+            raise SimulationError(describe(t, s, _too_much_work(t, max_rhs, gains, solver, t_final)))
         # Python floats: arithmetic on numpy scalars (what indexing s gives) is ~3x slower.
         state = s.tolist()
         values = reference_at(reference, t, s)
@@ -553,8 +602,13 @@ def simulate_sampled(params=TABLE_I, reference=paper_reference, t_final=T_FINAL,
     n = int(round(t_final / step))
     if n < 1 or not math.isclose(n * step, t_final, rel_tol=1e-9):
         raise ValueError(f"step must divide t_final = {t_final!r}, got {step!r}")
-    functions = _functions(params, loop)
     substeps = max(1, math.ceil(step / sampling.plant_step - 1e-9))
+    if n * substeps > MAX_PLANT_STEPS:
+        raise ValueError(f"t_final = {t_final:g} s at a step of {step:g} s in substeps of at most "
+                         f"plant_step = {sampling.plant_step:g} s makes {n * substeps:.3g} RK4 steps "
+                         f"of the plant, more than MAX_PLANT_STEPS = {MAX_PLANT_STEPS}; shorten "
+                         f"t_final or raise plant_step")
+    functions = _functions(params, loop)
     hold = _held_torque_step(functions, reference, step / substeps, substeps)
     controller = _sampled_controller(functions, params, sampling.derivative, step)
     tau = positions(("tau_R", "tau_L"), SIGNAL_NAMES)
@@ -650,7 +704,8 @@ def evaluate(sim, times):
     sim : Simulation
         The run.
     times : float or sequence of float
-        Times inside the run, [sim.t[0], sim.t[-1]].
+        Times inside the run, sim.span: [0, t_final] with a dense output (also before and after
+        the grid sim.t records), [sim.t[0], sim.t[-1]] without.
 
     Returns
     -------
@@ -670,9 +725,10 @@ def evaluate(sim, times):
     [6.726, 3.689]
     """
     times = np.atleast_1d(np.asarray(times, dtype=float))
-    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any(times < sim.t[0]) \
-            or np.any(times > sim.t[-1]):
-        raise ValueError(f"times must be finite and inside the run, [{sim.t[0]:g}, {sim.t[-1]:g}] s, "
+    first, last = sim.span
+    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any(times < first) \
+            or np.any(times > last):
+        raise ValueError(f"times must be finite and inside the run, [{first:g}, {last:g}] s, "
                          f"got {times!r}")
     if sim.solution is None:
         out = {n: np.interp(times, sim.t, getattr(sim, n)) for n in STATE_NAMES + SIGNAL_NAMES}

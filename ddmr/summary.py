@@ -13,7 +13,7 @@ import warnings
 
 from .files import write_text
 from .formatting import round_significant
-from .metrics import PEAK_WINDOW, settle_time, signal_at, signed_extreme
+from .metrics import PEAK_WINDOW, full_record, settle_time, signal_at, signed_extreme
 from .paper import PAPER_QUOTES, QUOTE_TITLES
 from .parameters import TABLE_I
 from .simulation import ATOL, RTOL
@@ -102,6 +102,8 @@ def key_numbers(sim):
 
     Extremes are the grid extremes refined on the dense output (the grid is fine enough that
     refining it changes nothing at 4 significant figures: reproduce/04_numerical_trust.ipynb).
+    A run with a dense output is read on ddmr.metrics.full_record(): its numbers are those of
+    the whole run, from t = 0, whatever output grid it was recorded on.
 
     Parameters
     ----------
@@ -140,6 +142,7 @@ def key_numbers(sim):
         warnings.warn(f"key numbers of a run with rtol = {st['rtol']:g}, atol = {st['atol']:g}, looser "
                       f"than the main scenario's ({RTOL:g}, {ATOL:g}): settling times and values near "
                       f"0 may be off", UserWarning, stacklevel=2)
+    sim = full_record(sim)
     values = {}
     for name in ("tau_R", "tau_L"):
         values[f"{name}_0"] = signal_at(sim, name, 0.0)

@@ -403,7 +403,7 @@ def test_stiff_gains_stop_with_a_bound_on_the_work():
     stiff = dataclasses.replace(TABLE_I, k1=1e6, k2=1e6, k3=1e6, k4=1e6)
     assert sim_module.MAX_RHS <= 10**6        # the default bound: a few seconds of work
     start = time.perf_counter()
-    with pytest.raises(SimulationError, match="MAX_RHS = 20000 .*right-hand side.*stiff"):
+    with pytest.raises(SimulationError, match="max_rhs = 20000 .*right-hand side.*stiff"):
         simulate(stiff, t_final=10.0, solver=Solver(max_rhs=20_000))
     assert time.perf_counter() - start < 30   # a bound on the work, not a hang (loaded CI: generous)
 
@@ -504,7 +504,7 @@ def test_a_start_beyond_the_state_limit_is_refused(run, options, state_limit, st
 
 @pytest.mark.slow
 def test_too_much_work_from_the_state_does_not_blame_the_gains():
-    with pytest.raises(SimulationError, match=r"MAX_RHS = 20000 .*not the gains but the state") as error:
+    with pytest.raises(SimulationError, match=r"max_rhs = 20000 .*not the gains but the state") as error:
         simulate(start=Start(pose=(2e6, 0.0, 0.0)), solver=Solver(state_limit=1e12, max_rhs=20_000))
     assert "largest state v = " in str(error.value) and "smaller gains" not in str(error.value)
 
