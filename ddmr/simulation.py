@@ -29,8 +29,8 @@ from .parameters import TABLE_I, robot_parameters
 from .scenario import T_FINAL, Start, paper_reference
 
 __all__ = ["DERIVATIVES", "METHODS", "RTOL", "ATOL", "RTOL_RANGE", "ATOL_RANGE", "MAX_RHS",
-           "MAX_OUTPUT_POINTS", "MAX_PLANT_STEPS", "OUTPUT_STEP", "PLANT_STEP", "output_grid", "Solver", "Sampling", "Simulation",
-           "simulate", "simulate_sampled", "evaluate"]
+           "MAX_OUTPUT_POINTS", "MAX_PLANT_STEPS", "OUTPUT_STEP", "PLANT_STEP", "output_grid", "Solver",
+           "Sampling", "Simulation", "simulate", "simulate_sampled", "evaluate"]
 
 #: The methods simulate() accepts (solve_ivp's): DOP853 (Dormand-Prince 8(5,3)) by default, as
 #: the closed loop is smooth and not stiff (its fastest rates are the gains, ~10 1/s), so a
@@ -267,7 +267,7 @@ class Simulation:
         """How many of the run's times are at most t_end (s), to a relative 1e-12 (so that a time
         of the grid, as a sum of steps, counts as reached).  ValueError, naming the argument as
         `name`, if t_end is not a real number or keeps fewer than two times."""
-        t_end = real(name, t_end)
+        t_end = real(name, t_end, arrays=False)
         n = int(np.searchsorted(self.t, t_end * (1 + 1e-12), side="right"))
         if n < 2:
             raise ValueError(f"{name} must cover at least two times of the run, got {t_end!r}")
@@ -498,6 +498,9 @@ def output_grid(t_final, t_eval=None):
 #: about 1/gain by stability, where Sec. V's reference needs steps of about 0.04 s at the main
 #: scenario's tolerances (about 3000 evaluations in 10 s with Table I's gains of 5 and 10).
 _STIFF_GAINS = 1e3
+#: Fewer evaluations than this say nothing of the run's time scales: solve_ivp's first step is a
+#: probe of about 1e-6 s, and each step grows at most tenfold (DOP853: 12 evaluations a step).
+_FEW_CALLS = 100
 
 
 def _too_much_work(t, calls, gains, solver, t_final):
@@ -507,11 +510,13 @@ def _too_much_work(t, calls, gains, solver, t_final):
     explicit method on a stiff loop needs steps of about 1/gains); by something else, the state
     or the reference, if evaluations are far closer together than the gains' time scale; else
     the run is long for max_rhs."""
+    if calls < _FEW_CALLS:   # the first steps are probes (of about 1e-6 s): nothing to read yet
+        return f"more than max_rhs = {calls} evaluations of the right-hand side at t = {t:.2g} s, " \
+               f"too few for the first steps, which grow from about 1e-6 s: raise max_rhs"
     each = t / calls   # run time per evaluation
     why = f"more than max_rhs = {calls} evaluations of the right-hand side, {each:.2g} s of run " \
-          f"time each"
-    if t > 0:
-        why += f" (at that rate the run to t_final = {t_final:g} s needs about {calls * t_final / t:.2g})"
+          f"time each (at that rate the run to t_final = {t_final:g} s needs about " \
+          f"{calls * t_final / t:.2g})"
     if 20 * each >= solver.max_step:
         return f"{why}: max_step = {solver.max_step:g} s holds the steps; raise max_step or max_rhs"
     if each * gains < 1e-3:
