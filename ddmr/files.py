@@ -2,16 +2,25 @@
 
 A file is written to a temporary file beside it and renamed onto it: a reader sees the old file
 or the new one, concurrent writers each rename a whole file, and an exception or an interrupt
-(KeyboardInterrupt included) leaves the old file as it was and no temporary behind.
+(KeyboardInterrupt included) leaves the old file as it was and no temporary behind.  A writer
+killed outright (SIGKILL, a power cut) cannot remove its temporary: the next write of the same
+file does, and .gitignore names their pattern (".NAME.RANDOM.tmp.SUFFIX") meanwhile.
 """
 from __future__ import annotations
 
 import contextlib
 import os
 import pathlib
+import re
+import stat
 import tempfile
 
-__all__ = ["atomic_path", "write_text"]
+try:
+    import fcntl
+except ImportError:   # not POSIX: temporaries are not locked, and none is taken for a dead one
+    fcntl = None
+
+__all__ = ["atomic_path", "write_text", "file_in_the_way"]
 
 
 @contextlib.contextmanager
@@ -21,7 +30,8 @@ def atomic_path(path, permissions=None):
     Parameters
     ----------
     path : str or pathlib.Path
-        The file to (re)place; its folder is created if it is missing.
+        The file to (re)place; its folder is created if it is missing.  A symbolic link is
+        followed: the file it names is replaced, the link kept.
     permissions : int, optional
         Mode bits of the new file.  Default: those of the file it replaces, or, for a new file,
         ``0o666`` less the umask (what ``open`` gives; a temporary file alone would be private).
@@ -32,7 +42,7 @@ def atomic_path(path, permissions=None):
         A new, empty file in path's folder, whose name ends like path's (a writer that picks the
         format by the extension picks the right one).  The rename happens when the block ends
         without an exception; on any exception the temporary file is removed and the exception
-        goes on.
+        goes on.  Temporaries of path left by writers killed outright are removed first.
 
     Raises
     ------
@@ -51,10 +61,13 @@ def atomic_path(path, permissions=None):
     ['numbers.txt']
     """
     path = pathlib.Path(path)
+    if path.is_symlink():   # write the file the link names: the link stays a link
+        path = pathlib.Path(os.path.realpath(path))
     path.parent.mkdir(parents=True, exist_ok=True)
+    _remove_dead_temporaries(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")
-    os.close(fd)
     try:
+        _lock(fd)   # held until the rename: the mark of a live writer's temporary
         yield pathlib.Path(tmp)
         if permissions is None:
             permissions = os.stat(path).st_mode & 0o777 if path.exists() else 0o666 & ~_umask()
@@ -64,6 +77,58 @@ def atomic_path(path, permissions=None):
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+    finally:
+        os.close(fd)
+
+
+def _lock(fd):
+    """Lock the open file fd (True), without waiting; False if another process holds it, or the
+    file system has no locks.  The lock goes with the process: a killed writer's is released."""
+    if fcntl is None:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:   # held (BlockingIOError), or no locks here (ENOLCK): not ours to take
+        return False
+    return True
+
+
+def _remove_dead_temporaries(path):
+    """Remove the temporaries of path that writers killed outright left: the regular files named
+    as atomic_path names them (mkstemp's 8 random characters) that no live writer holds locked.
+    Other files beside path, and a live writer's temporary, are left alone."""
+    pattern = re.compile(re.escape(f".{path.name}.") + r"[a-z0-9_]{8}" + re.escape(f".tmp{path.suffix}"))
+    try:
+        names = [name for name in os.listdir(path.parent) if pattern.fullmatch(name)]
+    except OSError:
+        return
+    for name in names:
+        leftover = path.parent / name
+        with contextlib.suppress(OSError):
+            fd = os.open(leftover, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+            try:
+                if stat.S_ISREG(os.fstat(fd).st_mode) and _lock(fd):
+                    os.unlink(leftover)
+            finally:
+                os.close(fd)
+
+
+def file_in_the_way(folder):
+    """The first of folder and its parents that exists and is not a folder (a file, or a link to
+    one), or None: why folder cannot be made or written into.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> here = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (here / "notes.txt").write_text("mine")
+    >>> file_in_the_way(here / "notes.txt" / "figures") == here / "notes.txt", file_in_the_way(here)
+    (True, None)
+    """
+    for place in (pathlib.Path(folder), *pathlib.Path(folder).parents):
+        if place.exists() or place.is_symlink():
+            return None if place.is_dir() else place
+    return None
 
 
 def _umask():

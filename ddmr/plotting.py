@@ -9,7 +9,7 @@ import pathlib
 import matplotlib
 import matplotlib.pyplot as plt
 
-from .files import atomic_path
+from .files import atomic_path, file_in_the_way
 
 __all__ = ["OUTPUT_VARIABLE", "figures_dir", "OKABE_ITO", "STYLE", "REFERENCE", "ACTUAL",
            "SECOND", "apply_style", "save_figure", "POSITION_DECIMALS", "LIMIT_DIGITS", "close"]
@@ -22,7 +22,9 @@ OUTPUT_VARIABLE = "DDMR_FIGURES_DIR"
 def figures_dir(cwd=None) -> pathlib.Path:
     """Where the notebooks write their figures, tables and JSON files: $DDMR_FIGURES_DIR when it
     is set (``~`` expanded; relative to the working directory), else a figures/ folder in the
-    working directory.
+    working directory.  A blank variable (``DDMR_FIGURES_DIR=$UNSET``) or one naming a file is
+    refused: either would send the files somewhere the user did not mean, perhaps a checkout's
+    published figures/.
 
     ddmr looks for no checkout: whoever runs the notebooks of one says where its figures/ is
     (tools/run_notebooks.py, behind `make reproduce`, and the test run set the variable); a
@@ -38,6 +40,11 @@ def figures_dir(cwd=None) -> pathlib.Path:
     pathlib.Path
         The folder, absolute (it need not exist yet).
 
+    Raises
+    ------
+    ValueError
+        Naming DDMR_FIGURES_DIR, if it is set but blank, or it or a folder above it is a file.
+
     Examples
     --------
     >>> import os, tempfile
@@ -46,15 +53,24 @@ def figures_dir(cwd=None) -> pathlib.Path:
     >>> with mock.patch.dict(os.environ, {OUTPUT_VARIABLE: "out"}):
     ...     figures_dir(here).relative_to(here).as_posix()
     'out'
-    >>> with mock.patch.dict(os.environ, {OUTPUT_VARIABLE: ""}):
-    ...     figures_dir(here).relative_to(here).as_posix()
-    'figures'
+    >>> with mock.patch.dict(os.environ, {OUTPUT_VARIABLE: " "}):
+    ...     figures_dir(here)
+    Traceback (most recent call last):
+    ...
+    ValueError: DDMR_FIGURES_DIR is set but blank (' '): unset it, or name a folder
     """
     here = pathlib.Path(cwd or os.getcwd()).resolve()
-    chosen = os.environ.get(OUTPUT_VARIABLE, "")
-    if chosen.strip():
-        return (here / pathlib.Path(chosen).expanduser()).resolve()
-    return here / "figures"
+    chosen = os.environ.get(OUTPUT_VARIABLE)
+    if chosen is None:
+        return here / "figures"
+    if not chosen.strip():
+        raise ValueError(f"{OUTPUT_VARIABLE} is set but blank ({chosen!r}): unset it, or name a "
+                         f"folder")
+    folder = (here / pathlib.Path(chosen).expanduser()).resolve()
+    blocker = file_in_the_way(folder)
+    if blocker is not None:
+        raise ValueError(f"{OUTPUT_VARIABLE} = {chosen!r} is not a folder: {blocker} is a file")
+    return folder
 
 
 #: The Okabe-Ito palette (Okabe and Ito, "Color Universal Design", 2008): eight colours that stay
@@ -128,11 +144,15 @@ def save_figure(fig, name: str, directory=None) -> list[pathlib.Path]:
     Raises
     ------
     ValueError
-        If name is empty, holds a "/" or ends in .svg or .png.
+        If name is empty, holds a "/" or ends in .svg or .png, or directory (or a folder above
+        it) is a file.
     """
     if not name or "/" in name or name.endswith((".svg", ".png")):
         raise ValueError(f"name must be a bare file stem such as 'fig3_path', got {name!r}")
     directory = pathlib.Path(directory) if directory is not None else figures_dir()
+    blocker = file_in_the_way(directory)
+    if blocker is not None:
+        raise ValueError(f"directory {str(directory)!r} is not a folder: {blocker} is a file")
     directory.mkdir(parents=True, exist_ok=True)
     paths = [directory / f"{name}.svg", directory / f"{name}.png"]
     _steady(fig)

@@ -510,9 +510,10 @@ def _too_much_work(t, calls, gains, solver, t_final):
     explicit method on a stiff loop needs steps of about 1/gains); by something else, the state
     or the reference, if evaluations are far closer together than the gains' time scale; else
     the run is long for max_rhs."""
-    if calls < _FEW_CALLS:   # the first steps are probes (of about 1e-6 s): nothing to read yet
+    if calls < _FEW_CALLS or t <= 0:   # the first steps are probes (of about 1e-6 s)
         return f"more than max_rhs = {calls} evaluations of the right-hand side at t = {t:.2g} s, " \
-               f"too few for the first steps, which grow from about 1e-6 s: raise max_rhs"
+               f"in the integrator's first steps (which grow from about 1e-6 s): too few to " \
+               f"say what holds the run; raise max_rhs"
     each = t / calls   # run time per evaluation
     why = f"more than max_rhs = {calls} evaluations of the right-hand side, {each:.2g} s of run " \
           f"time each (at that rate the run to t_final = {t_final:g} s needs about " \

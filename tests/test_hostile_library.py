@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 
-from ddmr import TABLE_I, checks, files, metrics, plotting
+from ddmr import TABLE_I, checks, files, metrics, plotting, simulation
 from ddmr.layout import SIGNAL_NAMES, STATE_NAMES, SimulationError
 from ddmr.parameters import RobotParameters
 from ddmr.simulation import (MAX_PLANT_STEPS, Sampling, Solver, make_simulation, simulate,
@@ -124,8 +124,8 @@ def test_both_continuous_paths_stop_at_max_rhs(t_eval):
     start = time.perf_counter()
     with pytest.raises(SimulationError, match=r"more than max_rhs = 50 evaluations"):
         simulate(t_final=10.0, t_eval=t_eval, solver=Solver(max_rhs=50))
-    with pytest.raises(SimulationError, match=r"more than max_rhs = 1 evaluations .*before its "
-                                              r"first step: raise max_rhs"):
+    with pytest.raises(SimulationError, match=r"more than max_rhs = 1 evaluations .* in the "
+                                              r"integrator's first steps .*raise max_rhs"):
         simulate(t_final=10.0, t_eval=t_eval, solver=Solver(max_rhs=1))
     assert time.perf_counter() - start < 30
 
@@ -139,6 +139,25 @@ def test_a_long_run_is_not_called_stiff():
     assert "more than max_rhs = 500 evaluations" in message and "t_final = 10 s needs about" in message
 
 
+def test_stiff_gains_are_named_for_an_explicit_method_only():
+    """Gains of 2000 1/s hold DOP853's steps by stability (about 7e-5 s of run per evaluation):
+    the message says so; Radau on the same loop is not called stiff."""
+    stiff = dataclasses.replace(TABLE_I, k1=2000.0, k2=2000.0, k3=2000.0, k4=2000.0)
+    with pytest.raises(SimulationError, match=r"the loop is stiff \(its largest gain is 2000 1/s"):
+        simulate(stiff, t_final=10.0, solver=Solver(max_rhs=20_000))
+    with pytest.raises(SimulationError) as error:
+        simulate(stiff, t_final=10.0, solver=Solver(method="Radau", max_rhs=20_000))
+    assert "stiff" not in str(error.value)
+
+
+@pytest.mark.parametrize("t, calls", [(0.0, 1), (0.0, 10**6), (1e-6, 5), (-0.0, 300)])
+def test_the_work_message_divides_by_no_zero_time(t, calls):
+    """At t = 0 (or in the first probes) the message had "at that rate ... needs calls t_final / t"."""
+    message = simulation._too_much_work(t, calls, 10.0, Solver(), 10.0)
+    assert f"more than max_rhs = {calls} evaluations" in message and "first steps" in message
+    assert "needs about" not in message and "stiff" not in message
+
+
 def test_a_run_held_by_max_step_names_it():
     with pytest.raises(SimulationError, match=r"max_step = 0.0001 s holds the steps; raise max_step"):
         simulate(t_final=10.0, solver=Solver(max_step=1e-4, max_rhs=5000))
@@ -150,7 +169,7 @@ def test_the_sampled_path_refuses_more_plant_steps_than_its_bound_before_it_star
     with pytest.raises(ValueError, match=r"more than MAX_PLANT_STEPS = 1000000; shorten t_final or "
                                          r"raise plant_step"):
         simulate_sampled(t_final=10.0, sampling=Sampling(plant_step=1e-9))
-    with pytest.raises(ValueError, match="MAX_PLANT_STEPS"):
+    with pytest.raises(ValueError, match=r"makes 2e\+06 points, more than the limit"):
         simulate_sampled(t_final=2.0, sampling=Sampling(step=1e-6))   # samples alone
     assert time.perf_counter() - start < 5
     assert MAX_PLANT_STEPS >= 10 / 1e-3   # the default run fits: 10 s of 1 ms samples

@@ -83,8 +83,6 @@ def test_figures_dir_follows_the_variable_then_the_working_directory(tmp_path, m
     assert plotting.figures_dir() == pathlib.Path("~/elsewhere").expanduser().resolve()
     monkeypatch.setenv(plotting.OUTPUT_VARIABLE, "relative")
     assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "relative"
-    monkeypatch.setenv(plotting.OUTPUT_VARIABLE, "  ")
-    assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "figures"
     monkeypatch.delenv(plotting.OUTPUT_VARIABLE)
     assert plotting.figures_dir(cwd=tmp_path) == tmp_path / "figures"   # next to a copied notebook
     # the library looks for no checkout: its runner says where its figures/ is
