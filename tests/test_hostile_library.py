@@ -76,6 +76,14 @@ def test_a_record_without_dense_output_not_from_0_is_refused():
             read(half)
 
 
+def test_a_batch_recorded_not_from_0_is_refused():
+    from ddmr.batch import simulate_batch
+    batch = simulate_batch(t_final=0.1)
+    late = dataclasses.replace(batch, t=batch.t + 1.0)
+    with pytest.raises(ValueError, match=r"the batch is recorded on \[1, 1.1\] s, not from t = 0"):
+        metrics.settle_time(late)
+
+
 # --- scalars refused as arrays ----------------------------------------------------------------------
 
 ROBOT_FIELDS = [f.name for f in dataclasses.fields(RobotParameters)]
