@@ -105,7 +105,8 @@ def _remove_dead_temporaries(path):
     for name in names:
         leftover = path.parent / name
         with contextlib.suppress(OSError):
-            fd = os.open(leftover, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+            # no link followed, no wait on a FIFO: only a regular file is taken
+            fd = os.open(leftover, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
             try:
                 if stat.S_ISREG(os.fstat(fd).st_mode) and _lock(fd):
                     os.unlink(leftover)

@@ -284,11 +284,19 @@ def test_a_live_writers_temporary_is_left_alone(tmp_path):
 
 
 def test_other_files_beside_the_target_are_left_alone(tmp_path):
-    kept = [".f.txt.notes", ".f.txt.1.tmp", "f.txt.tmp", ".g.txt.99999999.abc.tmp.txt"]
+    """Only a regular file named exactly as atomic_path names a temporary of this target
+    (mkstemp's 8 characters of [a-z0-9_]) is taken for a dead writer's."""
+    kept = [".f.txt.notes", ".f.txt.1.tmp", "f.txt.tmp", ".g.txt.99999999.abc.tmp.txt",
+            ".f.txt.my-notes.tmp.txt", ".f.txt.abcdefghi.tmp.txt", ".f.txt.ABCDEFGH.tmp.txt"]
     for name in kept:
         (tmp_path / name).write_text("a user's\n")
+    (tmp_path / ".f.txt.folder01.tmp.txt").mkdir()                     # the pattern, a folder
+    (tmp_path / ".f.txt.link0001.tmp.txt").symlink_to(tmp_path / kept[0])   # the pattern, a link
+    os.mkfifo(tmp_path / ".f.txt.fifo0001.tmp.txt")                    # the pattern, a FIFO
     files.write_text(tmp_path / "f.txt", "x\n")
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(kept + ["f.txt"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        kept + ["f.txt", ".f.txt.folder01.tmp.txt", ".f.txt.link0001.tmp.txt",
+                ".f.txt.fifo0001.tmp.txt"])
 
 
 def test_a_symlinked_file_is_written_through_its_link(tmp_path):
