@@ -47,7 +47,26 @@ from .mjcf import WHEELS, ContactSettings, build_mjcf
 from .scenario import Start
 from .simulation import Simulation
 
-__all__ = ["build_model", "Robot", "SLIP_SPEED", "ContactRun", "open_loop", "closed_loop_run"]
+__all__ = ["build_model", "Robot", "SLIP_SPEED", "MAX_MUJOCO_STEPS", "ContactRun", "open_loop",
+           "closed_loop_run"]
+
+#: The most MuJoCo steps a Robot takes in one call (its settling, one step(), one run of
+#: open_loop or closed_loop_run, settling included), checked before it starts: about ten times the
+#: paper's 10 s run at 1 ms samples and the default timestep of 0.1 ms (a step costs about 10 us
+#: with MuJoCo's friction, 0.2 ms with ddmr's Coulomb friction: minutes, not a hang; a tiny
+#: timestep would otherwise make the settling alone take hours).
+MAX_MUJOCO_STEPS = 10**6
+
+
+def _mujoco_steps(duration, settings, what):
+    """The MuJoCo steps of `duration` seconds (rounded), if they are at most MAX_MUJOCO_STEPS;
+    else ValueError naming `what` (the settling, a step, a run) and the timestep."""
+    steps = duration / settings.timestep
+    if steps > MAX_MUJOCO_STEPS:
+        raise ValueError(f"{what} of {duration:g} s at timestep = {settings.timestep:g} s makes "
+                         f"{steps:.3g} MuJoCo steps, more than MAX_MUJOCO_STEPS = {MAX_MUJOCO_STEPS}; "
+                         f"shorten it or raise the timestep")
+    return int(round(steps))
 
 
 def _cross(a, b):
@@ -124,6 +143,7 @@ class Robot:
 
     def __init__(self, params, settings=ContactSettings(), start=Start()):
         self.params, self.settings = params, settings
+        settle = _mujoco_steps(settings.settle, settings, "the settling (settings.settle)")
         self.model = build_model(params, settings)
         self.data = mujoco.MjData(self.model)
         m, d = self.model, self.data
@@ -136,7 +156,7 @@ class Robot:
         position, phi = (at["x"], at["y"]), at["phi"]
         d.qpos[0:2] = position
         d.qpos[3:7] = math.cos(phi / 2), 0.0, 0.0, math.sin(phi / 2)
-        self._advance(int(round(settings.settle / settings.timestep)))
+        self._advance(settle)
         d.qpos[0:2] = position  # the floor is the same everywhere: settling only sinks and tilts
         d.qvel[:] = 0.0
         d.qvel[0:2] = at["v"] * math.cos(phi), at["v"] * math.sin(phi)
@@ -233,7 +253,7 @@ class Robot:
 
         Raises SimulationError if MuJoCo reports an unstable simulation.
         """
-        n = int(round(duration / self.settings.timestep))
+        n = _mujoco_steps(duration, self.settings, "a step")
         if n < 1 or not math.isclose(n * self.settings.timestep, duration, rel_tol=1e-9):
             raise ValueError(f"duration must be a whole number of timesteps "
                              f"({self.settings.timestep:g} s), got {duration!r}")
@@ -314,10 +334,12 @@ def _check_sampled(like):
                          f"{like!r}")
 
 
-def _samples(like, t_final):
-    if t_final is None:
-        return len(like.t)
-    return like.samples_until(t_final, name="t_final")
+def _samples(like, t_final, settings):
+    """How many of like's samples a MuJoCo run keeps (up to t_final), its work checked first."""
+    n = len(like.t) if t_final is None else like.samples_until(t_final, name="t_final")
+    _mujoco_steps(settings.settle + (n - 1) * like.settings["step"], settings,
+                  "the run (its settling and its samples)")
+    return n
 
 
 def open_loop(like, settings=ContactSettings(), t_final=None):
@@ -328,8 +350,8 @@ def open_loop(like, settings=ContactSettings(), t_final=None):
     t_final, default all): {name: array (n,)} over x, y, phi, v, omega of C.
     """
     _check_sampled(like)
+    n = _samples(like, t_final, settings)
     robot = Robot(like.params, settings, like.start)
-    n = _samples(like, t_final)
     out = []
     for k in range(n):
         out.append(robot.state())
@@ -398,7 +420,7 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     _check_sampled(like)
     if torque_limit is not None:
         torque_limit = checks.real("torque_limit", torque_limit, arrays=False)
-    n = _samples(like, t_final)
+    n = _samples(like, t_final, settings)
     start = like.start if start is None else checks.of_type(
         "start", start, Start, "such as dataclasses.replace(like.start, pose=(0.01, 0.0, 0.0))")
     if start.reference_pose != like.start.reference_pose:

@@ -183,6 +183,31 @@ def test_the_sampled_path_refuses_more_plant_steps_than_its_bound_before_it_star
     assert MAX_PLANT_STEPS >= 10 / 1e-3   # the default run fits: 10 s of 1 ms samples
 
 
+def test_mujoco_work_is_bounded_before_it_starts():
+    """A tiny MuJoCo timestep made the settling alone (0.05 s of standing) take hours, and a run
+    of closed_loop_run or open_loop had no bound at all."""
+    contact = pytest.importorskip("ddmr.contact_model")
+    from ddmr.mjcf import ContactSettings
+    tiny = ContactSettings(timestep=1e-11, time_constant=2e-11)
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"^the settling \(settings.settle\) of 0.05 s at timestep = "
+                                         r"1e-11 s makes 5e\+09 MuJoCo steps, more than "
+                                         r"MAX_MUJOCO_STEPS = 1000000"):
+        contact.Robot(TABLE_I, tiny)
+    like = simulate_sampled(t_final=0.5, sampling=Sampling(derivative="exact"))
+    fine = ContactSettings(timestep=1e-7, time_constant=2e-7, settle=0.0)   # 5e6 steps in 0.5 s
+    for run in (contact.closed_loop_run, contact.open_loop):
+        with pytest.raises(ValueError, match=r"^the run \(its settling and its samples\) of 0.5 s "
+                                             r"at timestep = 1e-07 s makes 5e\+06 MuJoCo steps"):
+            run(like, fine)
+    robot = contact.Robot(TABLE_I, dataclasses.replace(fine, settle=1e-3))
+    with pytest.raises(ValueError, match=r"^a step of 1 s at timestep = 1e-07 s makes 1e\+07"):
+        robot.step(0.0, 0.0, 1.0)
+    assert time.perf_counter() - start < 30
+    # the paper's 10 s run at the default timestep fits, several times over
+    assert contact.MAX_MUJOCO_STEPS >= 5 * (10.0 + ContactSettings().settle) / ContactSettings().timestep
+
+
 def test_the_output_grid_is_bounded():
     with pytest.raises(ValueError, match="MAX_OUTPUT_POINTS|more than"):
         simulate(t_final=1e6)
