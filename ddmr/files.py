@@ -9,6 +9,7 @@ file does, and .gitignore names their pattern (".NAME.RANDOM.tmp.SUFFIX") meanwh
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import pathlib
 import re
@@ -47,7 +48,9 @@ def atomic_path(path, permissions=None):
     Raises
     ------
     OSError
-        If the folder cannot be written (before the block runs) or the rename fails.
+        If the folder cannot be written (before the block runs) or the rename fails;
+        IsADirectoryError if path is a folder, NotADirectoryError naming the file in the way if
+        path's folder or one above it is a file.
 
     Examples
     --------
@@ -63,6 +66,12 @@ def atomic_path(path, permissions=None):
     path = pathlib.Path(path)
     if path.is_symlink():   # write the file the link names: the link stays a link
         path = pathlib.Path(os.path.realpath(path))
+    if path.is_dir():
+        raise IsADirectoryError(errno.EISDIR, f"{path} is a folder, not a file to write")
+    blocker = file_in_the_way(path.parent)
+    if blocker is not None:
+        raise NotADirectoryError(errno.ENOTDIR, f"{path} cannot be written: {blocker} is a file, "
+                                                f"not a folder")
     path.parent.mkdir(parents=True, exist_ok=True)
     _remove_dead_temporaries(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")

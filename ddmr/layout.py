@@ -318,7 +318,7 @@ def perturb_starts(size):
     >>> [f"{new - old:.2g}" for new, old in zip(moved, (0.0, 0.5))], perturbed((0.0, 0.5))
     (['1e-12', '-1.1e-12'], (0.0, 0.5))
     """
-    size = real("size", size, strict=False)
+    size = real("size", size, strict=False, arrays=False)
     if size > 1e-6:
         raise ValueError(f"size must be 0 or a relative size in (0, 1e-6], such as 1e-12, got {size!r}")
     _perturbation["size"] = size

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from .checks import positive
+from .checks import positive, real
 from .layout import SIGNAL_NAMES, STATE_NAMES
 from .simulation import MAX_OUTPUT_POINTS, OUTPUT_STEP, evaluate, make_simulation, output_grid
 
@@ -64,7 +64,7 @@ def signal_at(sim, name, t):
     >>> round(signal_at(simulate(t_final=0.5), "tau_R", 0.1), 3)   # Sec. V: 2.116 N m
     2.117
     """
-    return float(evaluate(sim, [t])[name][0])
+    return float(evaluate(sim, [real("t", t, low=None, arrays=False)])[name][0])
 
 
 def full_record(sim):
@@ -132,13 +132,18 @@ def grid_extreme(t, values):
 def signed_extreme(sim, name, t_max=None, sign=None):
     """(t, value) where |signal `name`| is largest: the grid maximum, refined on the dense output.
 
-    t_max: look only at t <= t_max; sign=1: the largest value instead of the largest magnitude.
-    A sampled or plotted run (no dense output) is not refined: its grid is what it has; a run
-    with one is read on its full_record() (so a peak between coarse output times is found).
+    t_max: look only at t <= t_max (s, one number keeping two output times at least); sign=1:
+    the largest value instead of the largest magnitude (sign=None).  A sampled or plotted run (no
+    dense output) is not refined: its grid is what it has; a run with one is read on its
+    full_record() (so a peak between coarse output times is found).  ValueError naming t_max or
+    sign if it is not one of those.
     """
+    if sign not in (None, 1):
+        raise ValueError(f"sign must be None (the largest magnitude) or 1 (the largest value), "
+                         f"got {sign!r}")
     sim = full_record(sim)
-    keep = sim.t <= (np.inf if t_max is None else t_max)
-    grid = getattr(sim, name)[keep]
+    n = len(sim.t) if t_max is None else sim.samples_until(t_max, name="t_max")
+    grid = getattr(sim, name)[:n]
     size = (lambda val: val) if sign == 1 else abs
     i = int(np.argmax(size(grid)))
     if sim.solution is None:

@@ -113,6 +113,41 @@ def test_options_and_thresholds_refuse_an_array(options, field):
         options(np.array([1e-3, 2e-3]))
 
 
+@pytest.mark.parametrize("given", [np.array([5.0]), np.ones((2, 2)), [5.0], (5.0, 6.0)])
+@pytest.mark.parametrize("field", ["k1", "R", "d"])
+def test_a_robot_field_refuses_every_kind_of_sequence(field, given):
+    with pytest.raises(ValueError, match=rf"^{field} must be (one|a) real number"):
+        dataclasses.replace(TABLE_I, **{field: given})
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda sim, a: metrics.signal_at(sim, "tau_R", a), "t"),
+    (lambda sim, a: metrics.signed_extreme(sim, "tau_R", t_max=a), "t_max"),
+])
+def test_a_time_of_a_metric_refuses_an_array(call, name):
+    """signal_at said "times must be ... got array([[0.1, 0.2]])", signed_extreme failed with
+    NumPy's "operands could not be broadcast"."""
+    with pytest.raises(ValueError, match=rf"^{name} must be one real number"):
+        call(simulate(t_final=0.5), np.array([0.1, 0.2]))
+
+
+@pytest.mark.parametrize("t_max, sign, says", [(-1.0, None, "t_max must be > 0"),
+                                                (1e-9, None, "t_max must cover at least two times"),
+                                                (0.5, -1, "sign must be None .* or 1"),
+                                                (0.5, "max", "sign must be None .* or 1")])
+def test_signed_extreme_refuses_a_window_with_no_times_or_an_odd_sign(t_max, sign, says):
+    """t_max before the run gave NumPy's "attempt to get argmax of an empty sequence"; sign=-1
+    was read as the largest magnitude."""
+    with pytest.raises(ValueError, match=rf"^{says}"):
+        metrics.signed_extreme(simulate(t_final=0.5), "tau_R", t_max=t_max, sign=sign)
+
+
+def test_the_perturbation_size_refuses_an_array():
+    from ddmr import layout
+    with pytest.raises(ValueError, match=r"^size must be one real number"):
+        layout.perturb_starts(np.array([1e-12, 0.0]))
+
+
 def test_a_check_that_takes_arrays_still_does():
     assert checks.real("k1", np.array([5.0, 6.0])).tolist() == [5.0, 6.0]   # a batch's fields
 
@@ -322,6 +357,21 @@ def test_other_files_beside_the_target_are_left_alone(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
         kept + ["f.txt", ".f.txt.folder01.tmp.txt", ".f.txt.link0001.tmp.txt",
                 ".f.txt.fifo0001.tmp.txt"])
+
+
+def test_a_target_that_is_a_folder_or_under_a_file_is_refused_naming_it(tmp_path):
+    """os.replace onto a folder, or mkdir under a file, raised a bare IsADirectoryError or
+    FileExistsError ("[Errno 17] File exists: ...") naming neither the target nor the file."""
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "notes.txt").write_text("a user's\n")
+    with pytest.raises(IsADirectoryError, match=r"folder is a folder, not a file to write"):
+        files.write_text(tmp_path / "folder", "x")
+    for target in (tmp_path / "notes.txt" / "k.json", tmp_path / "notes.txt" / "sub" / "k.json"):
+        with pytest.raises(NotADirectoryError, match=r"k.json cannot be written: .*notes.txt is a "
+                                                      r"file, not a folder"):
+            files.write_text(target, "x")
+    assert (tmp_path / "notes.txt").read_text() == "a user's\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["folder", "notes.txt"]
 
 
 def test_a_symlinked_file_is_written_through_its_link(tmp_path):
