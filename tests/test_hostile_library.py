@@ -182,6 +182,7 @@ def test_a_long_run_is_not_called_stiff():
     assert "more than max_rhs = 500 evaluations" in message and "t_final = 10 s needs about" in message
 
 
+@pytest.mark.slow   # 0.9 s
 def test_stiff_gains_are_named_for_an_explicit_method_only():
     """Gains of 2000 1/s hold DOP853's steps by stability (about 7e-5 s of run per evaluation):
     the message says so; Radau on the same loop is not called stiff."""
@@ -218,6 +219,7 @@ def test_the_sampled_path_refuses_more_plant_steps_than_its_bound_before_it_star
     assert MAX_PLANT_STEPS >= 10 / 1e-3   # the default run fits: 10 s of 1 ms samples
 
 
+@pytest.mark.slow   # MuJoCo
 def test_mujoco_work_is_bounded_before_it_starts():
     """A tiny MuJoCo timestep made the settling alone (0.05 s of standing) take hours, and a run
     of closed_loop_run or open_loop had no bound at all."""
