@@ -183,6 +183,7 @@ def test_a_long_run_is_not_called_stiff():
 
 
 @pytest.mark.slow   # 0.9 s
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")   # Radau's numerical Jacobian
 def test_stiff_gains_are_named_for_an_explicit_method_only():
     """Gains of 2000 1/s hold DOP853's steps by stability (about 7e-5 s of run per evaluation):
     the message says so; Radau on the same loop is not called stiff."""
