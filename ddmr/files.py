@@ -132,8 +132,10 @@ def file_in_the_way(folder):
     >>> import tempfile
     >>> here = pathlib.Path(tempfile.mkdtemp())
     >>> _ = (here / "notes.txt").write_text("mine")
-    >>> file_in_the_way(here / "notes.txt" / "figures") == here / "notes.txt", file_in_the_way(here)
-    (True, None)
+    >>> file_in_the_way(here / "notes.txt" / "figures") == here / "notes.txt"
+    True
+    >>> file_in_the_way(here / "figures") is None
+    True
     """
     for place in (pathlib.Path(folder), *pathlib.Path(folder).parents):
         if place.exists() or place.is_symlink():

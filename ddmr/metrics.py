@@ -197,7 +197,8 @@ def settle_time(run, position=SETTLE_POSITION, heading=SETTLE_HEADING):
     >>> from ddmr.simulation import simulate
     >>> round(settle_time(simulate()), 3)
     1.616
-    >>> round(settle_time(simulate(t_eval=np.linspace(5.0, 10.0, 6))), 3)   # recorded from 5 s
+    >>> late = simulate(t_eval=np.linspace(5.0, 10.0, 6))   # recorded from 5 s
+    >>> round(settle_time(late), 3)
     1.616
     """
     position, heading = positive("position", position), positive("heading", heading)
