@@ -110,7 +110,7 @@ def test_mujoco_carries_the_static_loads():
     wheel, _ = mjcf.wheel_loads(TABLE_I, mjcf.ContactSettings(caster_ahead=0.2))
     robot = cm.Robot(TABLE_I, mjcf.ContactSettings(caster_ahead=0.2))
     loads = [n for n, _ in robot.wheel_forces()]
-    assert np.allclose(loads, wheel, rtol=1e-4), loads
+    assert np.allclose(loads, wheel, rtol=1e-4, atol=0), loads
 
 
 def test_bad_input():

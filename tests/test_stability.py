@@ -86,9 +86,11 @@ def test_monodromy_of_a_varying_reference_obeys_liouville():
     def reference(time):
         return (2.0 + math.cos(4 * math.pi * time), 2.0 + math.sin(4 * math.pi * time), 0.0, 0.0)
     floquet = stability.monodromy(TABLE_I, reference, period)
-    assert np.linalg.det(floquet.matrix) == pytest.approx(math.exp(-period * sum(GAINS)), rel=1e-8)
+    # abs=0: the determinant is 2.5e-8, and approx's default abs=1e-12 would be 4e-5 of it
+    assert np.linalg.det(floquet.matrix) == pytest.approx(math.exp(-period * sum(GAINS)), rel=1e-8,
+                                                          abs=0)
     liouville = stability.liouville_determinant(TABLE_I, reference, period)
-    assert liouville == pytest.approx(np.prod(floquet.multipliers).real, rel=1e-8)
+    assert liouville == pytest.approx(np.prod(floquet.multipliers).real, rel=1e-8, abs=0)
 
 
 def test_the_module_quotes_the_product_of_the_multipliers_only_as_computed():
@@ -120,7 +122,8 @@ def test_a_perturbed_start_changes_the_radius_by_no_more_than_its_size():
     plain = stability.monodromy().spectral_radius
     layout.perturb_starts(1e-12)
     try:
-        assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-10)
+        # it moves by 2e-12 of itself; abs=0, as the radius is 2e-5 (approx's default abs=1e-12)
+        assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-9, abs=0)
     finally:
         layout.perturb_starts(0)
 
