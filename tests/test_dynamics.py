@@ -144,7 +144,7 @@ def test_multipliers_do_not_depend_on_heading():
     assert not dyn.multipliers("A").has(phi)
     model = numeric.numeric_model(TABLE_I)
     assert model.multipliers(0.0, 1.0, 2.0, 0.1, 0.2) == pytest.approx(
-        model.multipliers(2.5, 1.0, 2.0, 0.1, 0.2), rel=1e-14)
+        model.multipliers(2.5, 1.0, 2.0, 0.1, 0.2), rel=1e-13, abs=0)
 
 
 def test_numpy_backend_matches_math_on_arrays():
@@ -155,11 +155,13 @@ def test_numpy_backend_matches_math_on_arrays():
     l1, l2, l3 = batch.multipliers(ph, vv, om, tR, tL)
     energy = batch.kinetic_energy(vv, om)
     t1, t2 = batch.torques(vv, om, tR, tL)
+    # abs=1e-12 (approx's default, written out): some of these are 0, and the sums cancel
     for i, (p_, v_, o_, r_, l_) in enumerate(STATES):
-        assert (vd[i], od[i]) == pytest.approx(scalar.nu_dot(v_, o_, r_, l_), rel=1e-13)
-        assert (l1[i], l2[i], l3[i]) == pytest.approx(scalar.multipliers(p_, v_, o_, r_, l_), rel=1e-13)
-        assert energy[i] == pytest.approx(scalar.kinetic_energy(v_, o_), rel=1e-13)
-        assert (t1[i], t2[i]) == pytest.approx(scalar.torques(v_, o_, r_, l_), rel=1e-13)
+        assert (vd[i], od[i]) == pytest.approx(scalar.nu_dot(v_, o_, r_, l_), rel=1e-13, abs=1e-12)
+        assert (l1[i], l2[i], l3[i]) == pytest.approx(scalar.multipliers(p_, v_, o_, r_, l_),
+                                                      rel=1e-13, abs=1e-12)
+        assert energy[i] == pytest.approx(scalar.kinetic_energy(v_, o_), rel=1e-13, abs=1e-12)
+        assert (t1[i], t2[i]) == pytest.approx(scalar.torques(v_, o_, r_, l_), rel=1e-13, abs=1e-12)
 
 
 def test_math_backend_returns_floats():

@@ -27,7 +27,7 @@ def test_inertia_about_C_is_parallel_axis_shift_of_I():
     # Moving the reference from A to C: I_C = I + m d^2 - 4 m_w d^2 (base shifted by d, wheels
     # from sqrt(d^2 + L^2) to L).  Checked for a parameter set unlike Table I as well.
     for p in (ddmr.TABLE_I, dataclasses.replace(ddmr.TABLE_I, d=0.3, m_w=2.0, L=0.5)):
-        assert p.I_C == pytest.approx(p.I + p.m * p.d**2 - 4 * p.m_w * p.d**2, rel=1e-14)
+        assert p.I_C == pytest.approx(p.I + p.m * p.d**2 - 4 * p.m_w * p.d**2, rel=1e-13, abs=0)
 
 
 def test_d_may_be_zero():

@@ -30,7 +30,7 @@ from ddmr.symbols import t
 ])
 def test_an_expression_means_what_python_would_compute(text, value):
     # the expected values are Python's own arithmetic on the same text, written out by hand
-    assert float(parse_expression(text).subs(t, 0.7)) == pytest.approx(value, rel=1e-14)
+    assert float(parse_expression(text).subs(t, 0.7)) == pytest.approx(value, rel=1e-13, abs=0)
 
 
 @pytest.mark.parametrize("text, named", [
@@ -131,7 +131,7 @@ def test_the_rates_are_derived():
         ahead, behind = ref(time + h), ref(time - h)
         assert v_dot == pytest.approx((ahead[0] - behind[0]) / (2 * h), rel=1e-7)
         assert w_dot == pytest.approx((ahead[1] - behind[1]) / (2 * h), rel=1e-7)
-        assert v == pytest.approx(1 + 0.3 * math.sin(2 * time), rel=1e-15)
+        assert v == pytest.approx(1 + 0.3 * math.sin(2 * time), rel=1e-13, abs=0)
 
 
 @pytest.mark.slow
@@ -157,7 +157,7 @@ def test_a_periodic_reference_is_recognised(v_r, omega_r, period):
     if period is None:
         assert ref.period is None
     else:
-        assert float(ref.period) == pytest.approx(period, rel=1e-15)
+        assert float(ref.period) == pytest.approx(period, rel=1e-13, abs=0)
         if period:   # and it is a period: the values repeat
             for time in (0.3, 2.1):
                 assert np.allclose(ref(time + period), ref(time), rtol=1e-12, atol=1e-12)

@@ -68,7 +68,7 @@ def test_error_state_function_refuses_anything_but_the_errors():
 
 
 def test_the_period_of_the_paper_reference_is_two_pi():
-    assert stability.REFERENCE_PERIOD == pytest.approx(2 * math.pi, rel=1e-15)
+    assert stability.REFERENCE_PERIOD == pytest.approx(2 * math.pi, rel=1e-13, abs=0)
 
 
 def test_monodromy_of_a_constant_reference_is_the_matrix_exponential():
