@@ -150,7 +150,7 @@ def test_another_robot_agrees_with_an_independent_simulation(tmp_path, capsys):
     robot = read_robot_file(robot_file)
     numbers = robot_key_numbers(robot, run_robot(robot), make_report_floquet(robot))
     for key in ("floquet_spectral_radius", "floquet_slowest_exponent"):
-        assert numbers[key]["value"] == pytest.approx(independent[key], rel=1e-4)
+        assert numbers[key]["value"] == pytest.approx(independent[key], rel=1e-4, abs=0)
         assert written[key]["value"] == round_significant(numbers[key]["value"],
                                                           summary.FLOQUET_DIGITS)
 
@@ -276,7 +276,7 @@ def test_a_constant_reference_s_slowest_exponent_is_its_matrix_s_slowest_eigenva
     numbers = robot_key_numbers(robot, run_robot(robot), floquet)
     eigenvalues = np.linalg.eigvals(linearised_matrix(0.0, robot.params, robot.reference))
     assert numbers["floquet_slowest_exponent"]["value"] == pytest.approx(
-        max(eigenvalues.real), rel=1e-6)
+        max(eigenvalues.real), rel=1e-6, abs=0)
     assert "constant" in numbers["floquet_spectral_radius"]["definition"]
 
 

@@ -129,8 +129,8 @@ def test_the_rates_are_derived():
     for time in (0.0 + h, 1.3, 7.9):
         v, w, v_dot, w_dot = ref(time)
         ahead, behind = ref(time + h), ref(time - h)
-        assert v_dot == pytest.approx((ahead[0] - behind[0]) / (2 * h), rel=1e-7)
-        assert w_dot == pytest.approx((ahead[1] - behind[1]) / (2 * h), rel=1e-7)
+        assert v_dot == pytest.approx((ahead[0] - behind[0]) / (2 * h), rel=1e-7, abs=0)
+        assert w_dot == pytest.approx((ahead[1] - behind[1]) / (2 * h), rel=1e-7, abs=0)
         assert v == pytest.approx(1 + 0.3 * math.sin(2 * time), rel=1e-13, abs=0)
 
 

@@ -151,13 +151,13 @@ def test_start_at_rest_matches_hand_evaluation():
     p = TABLE_I
     v_r, omega_r, _, omega_r_dot = paper_reference(0.0)
     u1, u2 = (p.k1 + p.k3) * v_r, (p.k2 + p.k4) * omega_r + omega_r_dot
-    assert (main.u1[0], main.u2[0]) == pytest.approx((u1, u2), rel=1e-12)
+    assert (main.u1[0], main.u2[0]) == pytest.approx((u1, u2), rel=1e-12, abs=0)
     m = p.m_a + 2 * p.m_w
     I_C = p.I_a + p.m_a * p.d**2 + 2 * p.m_w * p.L**2 + 2 * p.I_m
     total = p.R * (m + 2 * p.I_w / p.R**2) * u1
     difference = p.R / p.L * (I_C + 2 * p.I_w * p.L**2 / p.R**2) * u2
-    assert main.tau_R[0] == pytest.approx((total + difference) / 2, rel=1e-12)
-    assert main.tau_L[0] == pytest.approx((total - difference) / 2, rel=1e-12)
+    assert main.tau_R[0] == pytest.approx((total + difference) / 2, rel=1e-12, abs=0)
+    assert main.tau_L[0] == pytest.approx((total - difference) / 2, rel=1e-12, abs=0)
 
 
 def test_lyapunov_V2_never_increases(main):
@@ -165,7 +165,7 @@ def test_lyapunov_V2_never_increases(main):
     V2 = (main.x_e**2 + main.y_e**2) / 2 + 1 - np.cos(main.phi_e) + (main.e4**2 + main.e5**2) / 2
     # at t = 0: q_e = (0, 0, -1), e4 = v_r cos(-1), e5 = k2 sin(-1) + omega_r(0) (by hand)
     e4, e5 = 2 * math.cos(1.0), -TABLE_I.k2 * math.sin(1.0) + 2.0
-    assert V2[0] == pytest.approx(1 - math.cos(1.0) + (e4**2 + e5**2) / 2, rel=1e-12)
+    assert V2[0] == pytest.approx(1 - math.cos(1.0) + (e4**2 + e5**2) / 2, rel=1e-12, abs=0)
     assert np.all(np.diff(V2) <= 1e-10)
     # and V2' matches (28) (central differences on the 1 ms grid)
     p = TABLE_I
@@ -202,9 +202,9 @@ def test_unicycle_kinematics_and_reference(short):
     y_dot = np.gradient(short.y, short.t, edge_order=2)
     assert np.max(np.abs(x_dot - short.v * np.cos(short.phi))[2:-2]) < 1e-4
     assert np.max(np.abs(y_dot - short.v * np.sin(short.phi))[2:-2]) < 1e-4
-    assert short.phi_r[-1] == pytest.approx(2.0 - math.cos(1.0), rel=1e-9)  # 2 t - cos t at t = 1
+    assert short.phi_r[-1] == pytest.approx(2.0 - math.cos(1.0), rel=1e-9, abs=0)  # 2 t - cos t at t = 1
     assert short.theta_R[-1] - short.theta_L[-1] == pytest.approx(
-        2 * TABLE_I.L / TABLE_I.R * short.phi[-1], rel=1e-9)
+        2 * TABLE_I.L / TABLE_I.R * short.phi[-1], rel=1e-9, abs=0)
 
 
 def test_point_A_plant_moves_A(short):
@@ -260,7 +260,7 @@ def test_key_numbers_have_the_issue_keys(main):
                 "tau_R_peak_time"):
         assert set(numbers[key]) == {"value", "unit", "definition", "paper_value"}
     assert numbers["max_abs_x_e"]["value"] >= np.max(np.abs(main.x_e))
-    assert numbers["max_abs_x_e"]["value"] == pytest.approx(np.max(np.abs(main.x_e)), rel=1e-5)
+    assert numbers["max_abs_x_e"]["value"] == pytest.approx(np.max(np.abs(main.x_e)), rel=1e-5, abs=0)
     assert numbers["tau_L_0"]["paper_value"] == PAPER_QUOTES["tau_L_start"]["value"]
     assert numbers["max_abs_y_e"]["paper_value"] == abs(PAPER_QUOTES["max_y_error"]["value"])
     assert numbers["u1_0"]["paper_value"] is None
@@ -279,7 +279,7 @@ def test_signed_extreme_window_and_sign():
     early = run.t <= 0.5
     t_peak, peak = signed_extreme(run, "tau_R", t_max=0.5, sign=1)
     assert peak >= np.max(run.tau_R[early]) and t_peak <= 0.5
-    assert peak == pytest.approx(np.max(run.tau_R[early]), rel=1e-6)
+    assert peak == pytest.approx(np.max(run.tau_R[early]), rel=1e-6, abs=0)
     t_big, big = signed_extreme(run, "tau_L")              # largest magnitude: the start
     assert t_big == 0.0 and big == run.tau_L[0]
 
@@ -297,8 +297,8 @@ def test_simulate_other_methods_and_solver_steps():
 
 def test_virtual_controls_follow_20(short):
     # (20): e4 = v_d - v, e5 = omega_d - omega; v_d of (18) by hand at t = 0 (x_e = 0, phi_e = -1)
-    assert short.v_d[0] == pytest.approx(2.0 * math.cos(-1.0), rel=1e-12)
-    assert short.omega_d[0] == pytest.approx(TABLE_I.k2 * math.sin(-1.0) + 2.0, rel=1e-12)
+    assert short.v_d[0] == pytest.approx(2.0 * math.cos(-1.0), rel=1e-12, abs=0)
+    assert short.omega_d[0] == pytest.approx(TABLE_I.k2 * math.sin(-1.0) + 2.0, rel=1e-12, abs=0)
 
 
 def test_settle_time_is_the_last_exit(main):
@@ -355,9 +355,9 @@ def test_main_scenario_gives_the_torques_sec_v_quotes(main):
     [0, 0, 0], the torques are Sec. V's: the left one 6.726 N m at t = 0, the right one 2.116 N m
     at 0.1 s, where it peaks; with both headings at 0 they are not."""
     tau_L0, tau_R01 = PAPER_QUOTES["tau_L_start"]["value"], PAPER_QUOTES["tau_R_after_0p1"]["value"]
-    assert main.tau_L[0] == pytest.approx(tau_L0, rel=1e-3)
+    assert main.tau_L[0] == pytest.approx(tau_L0, rel=1e-3, abs=0)
     i = int(np.argmax(main.tau_R[main.t <= 0.5]))
-    assert main.t[i] == pytest.approx(0.1, abs=2e-3) and main.tau_R[i] == pytest.approx(tau_R01, rel=1e-3)
+    assert main.t[i] == pytest.approx(0.1, abs=2e-3) and main.tau_R[i] == pytest.approx(tau_R01, rel=1e-3, abs=0)
     old = simulate(t_final=0.2, start=Start(reference_pose=(0.0, 0.0, 0.0)))
     assert abs(old.tau_L[0] - tau_L0) > 1.0
 
@@ -480,7 +480,7 @@ def test_the_wheel_condition_is_the_ratio_of_the_inertias_at_the_wheels():
         turning = (p.I_C + 2 * p.I_w * p.L**2 / p.R**2) / p.L**2
         driving = p.m + 2 * p.I_w / p.R**2
         expected = max(turning / driving, driving / turning)
-        assert functions.wheel_condition(numeric.parameter_values(p), nu) == pytest.approx(expected, rel=1e-12)
+        assert functions.wheel_condition(numeric.parameter_values(p), nu) == pytest.approx(expected, rel=1e-12, abs=0)
     assert round(float(functions.wheel_condition(numeric.parameter_values(TABLE_I),
                                                  functions.arguments(TABLE_I).nu)), 1) == 3.2
 

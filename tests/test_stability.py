@@ -115,7 +115,7 @@ def test_the_paper_reference_multipliers_do_not_depend_on_the_start_of_the_perio
 def test_the_nonlinear_flow_gives_the_same_largest_multiplier():
     variational, differences = stability.monodromy(), stability.monodromy_by_differences()
     assert differences.method == "differences" and variational.method == "variational"
-    assert differences.spectral_radius == pytest.approx(variational.spectral_radius, rel=1e-5)
+    assert differences.spectral_radius == pytest.approx(variational.spectral_radius, rel=1e-5, abs=0)
 
 
 def test_a_perturbed_start_changes_the_radius_by_no_more_than_its_size():
@@ -226,7 +226,7 @@ def ball(radius, n, seed):
 def test_the_published_stability_numbers_do_what_they_claim():
     file = {k: published()[k]["value"] for k in STABILITY_DEFINITIONS}
     mu, c, rate = file["stability_mu_star"], file["stability_c"], file["stability_rate_bound"]
-    assert rate == pytest.approx(2 * c / 3, rel=1e-5)
+    assert rate == pytest.approx(2 * c / 3, rel=1e-5, abs=0)
     # Q(t) >= c at mu*: Q of the printed W' along the linearised loop, over omega_r in [1, 3]
     for w in np.linspace(1, 3, 201):
         Q = np.array([[5, 0, mu * 2 * w / 2, 0, 0], [0, mu * 4, 10 * mu * 2 / 2, 0, -mu * 2 / 2],
@@ -245,7 +245,7 @@ def test_the_published_stability_numbers_do_what_they_claim():
     beyond = 1.001 * np.array(found.witness)
     assert W_dot(*beyond, found.omega_r) > -(c / 2) * np.sum(beyond**2)
     assert file["stability_radius_ratio"] == pytest.approx(
-        file["stability_radius_certified"] / file["stability_radius_measured"], rel=2e-3)
+        file["stability_radius_certified"] / file["stability_radius_measured"], rel=2e-3, abs=0)
 
 
 @pytest.mark.slow
@@ -319,7 +319,7 @@ def test_the_certified_radius_is_proved_and_the_next_is_not():
 @pytest.mark.slow
 def test_two_searches_measure_the_same_radius():
     one, other = region.measured_radius(), region.measured_radius(samples=4000, seed=11)
-    assert one.radius == pytest.approx(other.radius, rel=1e-4)
+    assert one.radius == pytest.approx(other.radius, rel=1e-4, abs=0)
 
 
 @pytest.mark.parametrize("call, message", [
