@@ -68,7 +68,7 @@ def test_error_state_function_refuses_anything_but_the_errors():
 
 
 def test_the_period_of_the_paper_reference_is_two_pi():
-    assert stability.REFERENCE_PERIOD == pytest.approx(2 * math.pi, rel=1e-15)
+    assert stability.REFERENCE_PERIOD == pytest.approx(2 * math.pi, rel=1e-13, abs=0)
 
 
 def test_monodromy_of_a_constant_reference_is_the_matrix_exponential():
@@ -86,9 +86,11 @@ def test_monodromy_of_a_varying_reference_obeys_liouville():
     def reference(time):
         return (2.0 + math.cos(4 * math.pi * time), 2.0 + math.sin(4 * math.pi * time), 0.0, 0.0)
     floquet = stability.monodromy(TABLE_I, reference, period)
-    assert np.linalg.det(floquet.matrix) == pytest.approx(math.exp(-period * sum(GAINS)), rel=1e-8)
+    # abs=0: the determinant is 2.5e-8, and approx's default abs=1e-12 would be 4e-5 of it
+    assert np.linalg.det(floquet.matrix) == pytest.approx(math.exp(-period * sum(GAINS)), rel=1e-8,
+                                                          abs=0)
     liouville = stability.liouville_determinant(TABLE_I, reference, period)
-    assert liouville == pytest.approx(np.prod(floquet.multipliers).real, rel=1e-8)
+    assert liouville == pytest.approx(np.prod(floquet.multipliers).real, rel=1e-8, abs=0)
 
 
 def test_the_module_quotes_the_product_of_the_multipliers_only_as_computed():
@@ -113,14 +115,15 @@ def test_the_paper_reference_multipliers_do_not_depend_on_the_start_of_the_perio
 def test_the_nonlinear_flow_gives_the_same_largest_multiplier():
     variational, differences = stability.monodromy(), stability.monodromy_by_differences()
     assert differences.method == "differences" and variational.method == "variational"
-    assert differences.spectral_radius == pytest.approx(variational.spectral_radius, rel=1e-5)
+    assert differences.spectral_radius == pytest.approx(variational.spectral_radius, rel=1e-5, abs=0)
 
 
 def test_a_perturbed_start_changes_the_radius_by_no_more_than_its_size():
     plain = stability.monodromy().spectral_radius
     layout.perturb_starts(1e-12)
     try:
-        assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-10)
+        # it moves by 2e-12 of itself; abs=0, as the radius is 2e-5 (approx's default abs=1e-12)
+        assert stability.monodromy().spectral_radius == pytest.approx(plain, rel=1e-9, abs=0)
     finally:
         layout.perturb_starts(0)
 
@@ -223,7 +226,7 @@ def ball(radius, n, seed):
 def test_the_published_stability_numbers_do_what_they_claim():
     file = {k: published()[k]["value"] for k in STABILITY_DEFINITIONS}
     mu, c, rate = file["stability_mu_star"], file["stability_c"], file["stability_rate_bound"]
-    assert rate == pytest.approx(2 * c / 3, rel=1e-5)
+    assert rate == pytest.approx(2 * c / 3, rel=1e-5, abs=0)
     # Q(t) >= c at mu*: Q of the printed W' along the linearised loop, over omega_r in [1, 3]
     for w in np.linspace(1, 3, 201):
         Q = np.array([[5, 0, mu * 2 * w / 2, 0, 0], [0, mu * 4, 10 * mu * 2 / 2, 0, -mu * 2 / 2],
@@ -242,7 +245,7 @@ def test_the_published_stability_numbers_do_what_they_claim():
     beyond = 1.001 * np.array(found.witness)
     assert W_dot(*beyond, found.omega_r) > -(c / 2) * np.sum(beyond**2)
     assert file["stability_radius_ratio"] == pytest.approx(
-        file["stability_radius_certified"] / file["stability_radius_measured"], rel=2e-3)
+        file["stability_radius_certified"] / file["stability_radius_measured"], rel=2e-3, abs=0)
 
 
 @pytest.mark.slow
@@ -316,7 +319,7 @@ def test_the_certified_radius_is_proved_and_the_next_is_not():
 @pytest.mark.slow
 def test_two_searches_measure_the_same_radius():
     one, other = region.measured_radius(), region.measured_radius(samples=4000, seed=11)
-    assert one.radius == pytest.approx(other.radius, rel=1e-4)
+    assert one.radius == pytest.approx(other.radius, rel=1e-4, abs=0)
 
 
 @pytest.mark.parametrize("call, message", [
