@@ -56,7 +56,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '49d4a9ba6abc2dc6c6d4b8ff3ece7179'
+SOURCE_HASH = '47db2dcd642739db7cfa57b42d265ed3'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
