@@ -70,9 +70,9 @@ class ContactSettings:
     def __post_init__(self):
         for name in ("friction", "time_constant", "damping_ratio", "timestep", "caster_ahead",
                      "caster_radius"):
-            checks.real(name, getattr(self, name))
-        checks.real("height_A", self.height_A, strict=False)
-        checks.real("settle", self.settle, strict=False)
+            checks.real(name, getattr(self, name), arrays=False)
+        checks.real("height_A", self.height_A, strict=False, arrays=False)
+        checks.real("settle", self.settle, strict=False, arrays=False)
         if self.time_constant < 2 * self.timestep * (1 - 1e-12):
             raise ValueError(f"time_constant must be >= 2 timestep = {2 * self.timestep:g} s "
                              f"(MuJoCo would raise it silently), got {self.time_constant!r}")
@@ -80,9 +80,9 @@ class ContactSettings:
             raise ValueError(f"solimp must be 5 numbers (dmin, dmax, width, midpoint, power), "
                              f"got {self.solimp!r}")
         for value in self.solimp:
-            checks.real("solimp", value)
+            checks.real("solimp", value, arrays=False)
         if self.coulomb_speed is not None:
-            checks.real("coulomb_speed", self.coulomb_speed)
+            checks.real("coulomb_speed", self.coulomb_speed, arrays=False)
 
     def replace(self, **changes):
         """A copy with some settings changed (validated again)."""

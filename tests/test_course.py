@@ -636,3 +636,19 @@ def test_a_derivation_copied_outside_the_checkout(tmp_path):
     assert (tmp_path / "exercises" / copy.name).is_file()
     write_course(tmp_path / "course", copy)
     assert (tmp_path / "course" / "source" / copy.stem / copy.name).is_file()
+
+
+@pytest.mark.slow  # nbgrader creates the course's gradebook: about 5 s
+def test_the_course_config_replaces_a_blank_figures_folder(tmp_path, monkeypatch):
+    """A DDMR_FIGURES_DIR set but blank is an error in ddmr (ddmr.plotting.figures_dir): the
+    course's config replaces it, as it fills an unset one, with the course's figures/."""
+    from traitlets.config import Config
+
+    folder = tmp_path / "course"
+    write_course(folder)
+    config = folder / "nbgrader_config.py"
+    for value in ("", "  "):
+        monkeypatch.setenv("DDMR_FIGURES_DIR", value)
+        exec(compile(config.read_text(), str(config), "exec"),
+             {"get_config": Config, "__file__": str(config)})
+        assert os.environ["DDMR_FIGURES_DIR"] == str(folder / "figures")

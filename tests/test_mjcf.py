@@ -2,6 +2,7 @@
 build_mjcf.  (That the compiled model holds the parameters is tests/test_contact_model.py's.)"""
 import math
 
+import numpy as np
 import pytest
 
 from ddmr import TABLE_I
@@ -22,6 +23,10 @@ def test_traction_limit_and_loads():
     ({"height_A": -0.01}, "height_A"), ({"solimp": (0.9, 0.95)}, "solimp"),
     ({"caster_ahead": "0.2"}, "caster_ahead"), ({"coulomb_speed": 0.0}, "coulomb_speed"),
     ({"coulomb_speed": -1e-3}, "coulomb_speed"),
+    # an array where one number goes: refused by name, not stored to fail in MuJoCo
+    ({"friction": np.array([0.5, 0.6])}, "friction"), ({"settle": [0.05]}, "settle"),
+    ({"height_A": np.array([0.1])}, "height_A"), ({"coulomb_speed": (1e-3,)}, "coulomb_speed"),
+    ({"solimp": (0.9, 0.95, np.array([1e-3]), 0.5, 2.0)}, "solimp"),
 ])
 def test_bad_settings(change, name):
     with pytest.raises(ValueError, match=name):

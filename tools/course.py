@@ -100,7 +100,9 @@ c.CourseDirectory.root = str(HERE)
 c.CourseDirectory.course_id = "{course_id}"
 c.Execute.timeout = 600  # seconds per cell: a derivation step can take a minute on a loaded machine
 # what the notebooks write (figures, tables) goes here, never into a checkout's figures/
-os.environ.setdefault("DDMR_FIGURES_DIR", str(HERE / "figures"))
+# (a variable set but blank is an error in ddmr: replaced, as if unset)
+if not os.environ.get("DDMR_FIGURES_DIR", "").strip():
+    os.environ["DDMR_FIGURES_DIR"] = str(HERE / "figures")
 '''
 
 
