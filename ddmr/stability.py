@@ -22,7 +22,7 @@ from .checks import finite_vector, in_range, positive, real
 from .layout import check_reference, perturbed
 from .parameters import TABLE_I, robot_parameters
 from .scenario import REFERENCE_POSE0, Start, paper_reference
-from .simulation import ATOL_RANGE, RTOL_RANGE, Solver, simulate
+from .simulation import ATOL_RANGE, MAX_RHS, RTOL_RANGE, Solver, simulate
 from .symbols import GAINS, t
 
 __all__ = ["REFERENCE_PERIOD", "VARIATIONAL_RTOL", "VARIATIONAL_ATOL", "DIFFERENCE_STEP",
@@ -209,7 +209,8 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     ValueError
         Naming a bad argument, or if the reference does not repeat after `period`.
     RuntimeError
-        If the variational equation could not be integrated.
+        If the variational equation could not be integrated, or needed more than
+        ddmr.simulation.MAX_RHS evaluations of its right-hand side.
 
     Examples
     --------
@@ -239,8 +240,16 @@ def monodromy(params=TABLE_I, reference=paper_reference, period=REFERENCE_PERIOD
     atol = in_range("atol", atol, ATOL_RANGE)
     _check_periodic(reference, period, t0)
     A = numeric.linearised_loop_function()
+    calls = 0
 
     def rhs(time, y):
+        nonlocal calls   # the work bounded as simulate's is: MAX_RHS evaluations
+        calls += 1
+        if calls > MAX_RHS:
+            raise RuntimeError(
+                f"the variational equation needed more than MAX_RHS = {MAX_RHS} evaluations, "
+                f"at t = {time:.6g} s of the period [{t0:g}, {t0 + period:g}] s: a shorter period "
+                f"or looser rtol, atol")
         values = check_reference(reference, time)
         return (A(values.v_r, values.omega_r, *gains) @ y.reshape(5, 5)).ravel()
 

@@ -401,3 +401,12 @@ def test_07_quotes_the_published_numbers_as_the_file_holds_them():
     assert (f"gives $r = {proved:.4f}$; an interval-arithmetic certificate for that reference "
             f"proves {certified:.2f}") in opening
     assert f"fail at $|\\varepsilon| = {measured:.3g}$ (measured" in opening
+
+
+def test_monodromy_bounds_its_work():
+    """A period of a million seconds (the reference repeats after it) is refused after MAX_RHS
+    evaluations, naming the bound, not integrated for minutes."""
+    def steady(time):
+        return (2.0, 1.0, 0.0, 0.0)
+    with pytest.raises(RuntimeError, match="more than MAX_RHS = 300000 evaluations"):
+        stability.monodromy(TABLE_I, steady, 1e6, rtol=1e-12, atol=1e-14)
