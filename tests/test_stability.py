@@ -403,6 +403,7 @@ def test_07_quotes_the_published_numbers_as_the_file_holds_them():
     assert f"fail at $|\\varepsilon| = {measured:.3g}$ (measured" in opening
 
 
+@pytest.mark.slow  # 300,000 evaluations: about 3 s
 def test_monodromy_bounds_its_work():
     """A period of a million seconds (the reference repeats after it) is refused after MAX_RHS
     evaluations, naming the bound, not integrated for minutes."""
