@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import re
 import secrets
 import shutil
 import signal
@@ -92,6 +93,10 @@ def test_a_slider_reruns_the_loop_in_jupyterlab(lab):
             page = browser.new_page(viewport={"width": 1400, "height": 1000})
             page.goto(f"{url}/lab/tree/{NOTEBOOK.name}?token={token}")
             page.wait_for_selector(".jp-Notebook", timeout=START_TIMEOUT * 1000)
+            # "Run All Cells" before the kernel is connected runs nothing (seen: every cell left
+            # at [ ] for 7 minutes): wait for the status bar's idle kernel first
+            page.get_by_text(re.compile(r"\(ipykernel\) \| Idle")).wait_for(
+                timeout=START_TIMEOUT * 1000)
             page.get_by_role("menuitem", name="Run", exact=True).click()
             page.get_by_role("menuitem", name="Run All Cells", exact=True).click()
             image = page.locator("img.widget-image")
