@@ -249,9 +249,7 @@ def test_the_book_s_five_line_example_runs(tmp_path, monkeypatch, capsys):
 
 def test_the_readme_s_example_is_the_book_s():
     readme = (ROOT / "README.md").read_text()
-    if "ddmr run" not in readme:
-        pytest.skip("the README's 'your own robot' row and example are the release helper's "
-                    "(handed off); until it has them there is nothing to compare")
+    assert "ddmr run" in readme, "the README has no 'your own robot' example"
     assert _example(readme) == _example((ROOT / "book" / "your_robot.md").read_text())
 
 
