@@ -20,18 +20,18 @@ from collections.abc import Mapping
 import numpy as np
 
 from . import numeric, tableaus
-from .checks import column, of_type, positive, real
-from .codegen import LoopConfig
+from .checks import choice, column, of_type, positive, real
+from .codegen import KERNEL_SIGNALS, LoopConfig
 from .control import wrap_angle
-from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, ROBOT_STATE, STAGE,
-                     STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES, VELOCITY, arguments,
-                     check_reference, check_start, joined, positions)
+from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, REFERENCE_VALUES,
+                     ROBOT_STATE, STAGE, STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES,
+                     VELOCITY, arguments, check_reference, check_start, joined, positions)
 from .parameters import TABLE_I, RobotParameters, robot_parameters
 from .scenario import T_FINAL, Start, paper_reference
 from .simulation import MAX_OUTPUT_POINTS
 from .symbols import GAINS, PARAMETERS
 
-__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "FixedStep", "Torques",
+__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "ENGINES", "FixedStep", "Torques",
            "parameter_arrays", "BatchResult", "simulate_batch", "WORK_BYTES_PER_RUN",
            "memory_limit"]
 
@@ -43,6 +43,8 @@ FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
 BATCH_SIGNAL_NAMES = LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")
 #: What simulate_batch can record on its output grid (all by default).
 RECORDABLE = STATE_NAMES + BATCH_SIGNAL_NAMES
+#: How a batch is computed (FixedStep.engine): NumPy over all runs, or the compiled kernel.
+ENGINES = ("numpy", "compiled")
 
 
 # --- the options ----------------------------------------------------------------------------------
@@ -66,6 +68,13 @@ class FixedStep:
     state_limit : float
         A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
         BatchResult.diverged; the others go on.
+    engine : {"numpy", "compiled"}
+        "numpy": every stage one call of the generated NumPy functions over all runs.
+        "compiled": the same method over the same generated expressions, compiled by Numba
+        (ddmr.kernel), run by run on every core; where it is unavailable (Numba not installed,
+        ddmr's sources not those of ddmr/generated.py, a torque disturbance) the NumPy path runs
+        and BatchResult.engine and settings["fallback"] say so.  The first compiled batch of a
+        configuration compiles it (seconds; then from Numba's cache).
 
     Raises
     ------
@@ -77,8 +86,10 @@ class FixedStep:
     step: float = 0.02
     output_step: float = 0.02
     state_limit: float = STATE_LIMIT
+    engine: str = "numpy"
 
     def __post_init__(self):
+        choice("engine", self.engine, ENGINES)
         if self.tableau not in tableaus.TABLEAUS:
             raise ValueError(f"tableau must be one of {tuple(tableaus.TABLEAUS)}, got {self.tableau!r}")
         for name in ("step", "output_step", "state_limit"):
@@ -291,7 +302,11 @@ class BatchResult:
         The law, the error pose and the plant point of every run.
     settings : dict
         How the batch was integrated: the solver's fields (the steps as used), t_final, n_runs,
-        the torque limit and whether a disturbance was given.
+        the torque limit, whether a disturbance was given, the engine that ran and, if the
+        compiled one was asked for and the NumPy path ran instead, why (``fallback``).
+    engine : {"numpy", "compiled"}
+        Which computed the runs (FixedStep.engine, or "numpy" where the compiled kernel was
+        unavailable).
 
     Examples
     --------
@@ -311,6 +326,7 @@ class BatchResult:
     t_diverged: np.ndarray
     loop: LoopConfig
     settings: dict
+    engine: str = "numpy"
 
     @property
     def n_runs(self):
@@ -412,21 +428,30 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                 solver.state_limit)
 
     recorder = _Recorder(inputs.record, n, n_out)
-    robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, tableaus.TABLEAUS[solver.tableau](),
-                                               n_steps, k, h, solver.state_limit, recorder)
-    with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
-        out, applied = rhs(t_final, robot, ref, np.empty_like(robot), np.empty_like(ref))
-    recorder.keep(n_out, robot, ref, out, applied)
+    tableau = tableaus.TABLEAUS[solver.tableau]()
+    kernel, fallback = _kernel(solver.engine, loop, torques)
+    if kernel is not None:
+        robot, ref, alive, t_diverged = _integrate_compiled(
+            kernel, robot, ref, (arguments_.stage, arguments_.nu), reference, tableau,
+            (n_steps, k, h, t_final), inputs.limit, solver.state_limit, recorder)
+    else:
+        robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, tableau, n_steps, k, h,
+                                                   solver.state_limit, recorder)
+        with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
+            out, applied = rhs(t_final, robot, ref, np.empty_like(robot), np.empty_like(ref))
+        recorder.keep(n_out, robot, ref, out, applied)
+    engine = "numpy" if kernel is None else "compiled"
     diverged = ~alive
     data = recorder.finish(t_out, diverged, t_diverged)
     final = {name: np.broadcast_to(row, (n,)).copy()
              for name, row in zip(STATE_NAMES, joined(robot, ref))}
     settings = dict(tableau=solver.tableau, t_final=t_final, step=h, output_step=t_final / n_out,
                     state_limit=solver.state_limit, n_runs=n, torque_limit=inputs.limit,
-                    disturbance=torques.disturbance is not None)
+                    disturbance=torques.disturbance is not None, engine=engine,
+                    fallback=fallback)
     return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
                        peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
-                       loop=loop, settings=settings)
+                       loop=loop, settings=settings, engine=engine)
 
 
 #: Bytes a batch needs per run besides its recorded signals: the stages of the Runge-Kutta
@@ -497,6 +522,7 @@ class _Recorder:
     """The recorded signals on the output grid, and the peak torques over every stage start."""
 
     def __init__(self, record, n, n_out):
+        self.n_out = n_out
         self.data = {name: np.full((n, n_out + 1), np.nan) for name in record}
         self.peak, self.peak_cmd = np.zeros(n), np.zeros(n)
 
@@ -528,6 +554,46 @@ class _Recorder:
         for array in self.data.values():
             array.flags.writeable = False
         return self.data
+
+
+def _kernel(engine, loop, torques):
+    """(the compiled kernel, None), or (None, why the NumPy path runs instead; None if asked)."""
+    if engine == "numpy":
+        return None, None
+    if torques.disturbance is not None:
+        return None, "a torque disturbance (a Python callable at every stage) runs on the NumPy path"
+    from . import kernel   # Numba is imported only for a compiled batch
+    return kernel.compiled(loop)
+
+
+def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid, limit,
+                        state_limit, recorder):
+    """_integrate's work, and the signals at t_final, by the compiled kernel (ddmr.kernel): the
+    reference's values at every stage's time computed first (checked, as on the NumPy path)."""
+    (n_steps, k, h, t_final), (A, b, c, _) = grid, tableau
+    n, m = robot.shape[1], ref.shape[1]
+    values = np.zeros((n_steps + 1, len(b), len(REFERENCE_VALUES)))
+    for i in range(n_steps):
+        t = i * h
+        for j in range(len(b)):
+            values[i, j] = check_reference(reference, t + c[j] * h)
+    values[n_steps, 0] = check_reference(reference, t_final)
+    stage, nu = (np.array([np.broadcast_to(np.asarray(a, dtype=float), (n,)) for a in args])
+                 for args in arguments_)
+    limits = np.full(n, np.inf) if limit is None else np.array(np.broadcast_to(limit, (n,)), float)
+    names = tuple(recorder.data)
+    codes = np.array([KERNEL_SIGNALS.index(name) for name in names], dtype=np.int64)
+    rec = np.full((len(names), n, recorder.n_out + 1), np.nan)
+    final, peaks = np.empty((len(STATE_NAMES), n)), np.empty((2, n))
+    t_diverged = np.full(n, np.nan)
+    # copies, C-ordered and writeable, so that every batch calls the one compiled signature
+    robot0, ref0 = (np.array(np.broadcast_to(a, (len(a), n)), order="C") for a in (robot, ref))
+    kernel(robot0, ref0, stage, nu, values, np.array(h * A, order="C"), np.array(h * b), h, k,
+           limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
+    recorder.data = dict(zip(names, rec))
+    recorder.peak, recorder.peak_cmd = peaks
+    robot, ref = final[:len(ROBOT_STATE)], final[len(ROBOT_STATE):, :m]
+    return robot, ref, np.isnan(t_diverged), t_diverged
 
 
 def _integrate(rhs, robot, ref, tableau, n_steps, k, h, state_limit, recorder):

@@ -115,6 +115,12 @@ def configurations():
 
 #: The backends: "math" (scalars, for a step-by-step integrator) or "numpy" (arrays).
 BACKENDS = ("math", "numpy")
+#: The compiled batch's backend: the kernel (role "kernel"), plain Python that ddmr.kernel compiles
+#: with Numba; it calls the "math" backend's functions, so it lives in the same module.
+KERNEL_BACKEND = "numba"
+#: What the kernel can record, in the order of its codes: the state, the law's outputs, the
+#: commanded torques (11) and the applied ones (after the limit).
+KERNEL_SIGNALS = STATE_NAMES + LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")
 
 # --- the plain symbols and the order of the arguments ---------------------------------------------
 
@@ -293,9 +299,10 @@ ROLES = {
     "torque_coefficients": ((), True, ("math", "numpy")),
     "dynamics_coefficients": ((), True, ("math", "numpy")),
     "linearised_loop": ((), False, ("numpy",)),
+    "kernel": (("law", "error_pose", "plant_point"), False, ("numba",)),
 }
-#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop.
-LOOP_ROLES = tuple(role for role in ROLES if role != "linearised_loop")
+#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop and the kernel.
+LOOP_ROLES = tuple(role for role in ROLES if role not in ("linearised_loop", "kernel"))
 
 
 def _has(role, config, backend):
@@ -321,6 +328,8 @@ def function_source(role, config, backend):
     or None if the configuration and backend have no such function (ROLES)."""
     if not _has(role, config, backend):
         return None
+    if role == "kernel":
+        return _kernel_source(config)
     if role == "linearised_loop":
         args, exprs = _linearised_loop()
     else:
@@ -334,6 +343,125 @@ def function_source(role, config, backend):
     if not source.startswith(head):
         raise RuntimeError(f"lambdify's source of {role} does not start with {head!r}")
     return f"def {function_name(role, config, backend)}(" + source[len(head):]
+
+
+#: The compiled batch's kernel (role "kernel"): every run of a batch integrated by the explicit
+#: Runge-Kutta method of ddmr.batch, one run after another (prange: over the cores), each stage
+#: evaluated by the "math" backend's stage, nu_dot and reference_rates of its configuration.  It
+#: does what ddmr.batch's NumPy path does, in the same order: the signals recorded at the first
+#: stage of every k-th step, the peak torques at the first stage of every step and at t_final, a
+#: run whose robot state leaves the state limit (or is NaN) frozen at its last good state while
+#: its reference pose goes on (checked against the limit too if check_ref).  `values` holds the
+#: reference's values at every stage's time (the last row: t_final); `limit` is inf where there
+#: is none; `codes` are the recorded signals' positions in KERNEL_SIGNALS.
+_KERNEL = """
+def {name}(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = ({p})
+        q = ({q})
+        lim = limit[i]
+        s = numpy.empty({n_state})
+        z = numpy.empty({n_state})
+        new = numpy.empty({n_state})
+        K = numpy.empty((n_stages, {n_state}))
+        sig = numpy.empty({n_signals})
+        for r in range({n_robot}):
+            s[r] = robot0[r, i]
+        for r in range({n_ref}):
+            s[{n_robot} + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range({n_state}):
+                        z[r] = s[r]
+                else:
+                    for r in range({n_state}):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                ({outputs}) = {stage}({state_args}, v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                ({nu_outputs}) = {nu_dot}({nu_state}, tau_R, tau_L, *q)
+                ({ref_outputs}) = {reference_rates}({heading_r}, v_r, omega_r)
+{rates}
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+{signals}
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range({n_state}):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range({n_state} if check_ref else {n_robot}):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range({n_robot}):
+                    new[r] = s[r]
+            for r in range({n_state}):
+                s[r] = new[r]
+        for r in range({n_state}):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+"""
+
+
+def _kernel_source(config):
+    """The source of the kernel of one configuration (_KERNEL filled in from ddmr.layout)."""
+    stage_args, _ = _definitions(config, "math")["stage"]
+    nu_args, _ = _definitions(config, "math")["nu_dot"]
+    state = dict(zip(STATE_NAMES, (f"z[{i}]" for i in range(len(STATE_NAMES)))))
+    signal = {**state, **{name: name for name in LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")},
+              # modulo 2 pi, as ddmr.control.wrap_angle (a whole turn is no error)
+              "phi_e": "(phi_e + math.pi) % (2 * math.pi) - math.pi"}
+    indent = " " * 24
+    text = _KERNEL.format(
+        name=function_name("kernel", config, KERNEL_BACKEND),
+        p=" ".join(f"P[{r}, i]," for r in range(len(stage_args) - len(ARGUMENTS))),
+        q=" ".join(f"Q[{r}, i]," for r in range(len(nu_args) - len(_NU_ARGS))),
+        n_state=len(STATE_NAMES), n_robot=len(STATE_NAMES) - len(REFERENCE_POSE),
+        n_ref=len(REFERENCE_POSE), n_signals=len(KERNEL_SIGNALS),
+        outputs=", ".join(STAGE_OUTPUTS),
+        stage=function_name("stage", config, "math"),
+        state_args=", ".join(state[name] for name in ARGUMENTS if name in STATE_NAMES),
+        nu_outputs=", ".join(f"{name}_dot" for name in VELOCITY),
+        nu_dot=function_name("nu_dot", config, "math"),
+        nu_state=", ".join(state[name] for name in VELOCITY),
+        ref_outputs=", ".join(f"{name}_dot" for name in REFERENCE_POSE),
+        reference_rates=function_name("reference_rates", config, "math"),
+        heading_r=state["phi_r"],
+        rates="\n".join(f"{' ' * 16}K[j, {i}] = {name}_dot" for i, name in enumerate(STATE_NAMES)),
+        signals="\n".join(f"{indent}sig[{i}] = {signal[name]}"
+                          for i, name in enumerate(KERNEL_SIGNALS)))
+    return text.lstrip("\n")
 
 
 def _compile(sources):
@@ -426,7 +554,7 @@ def module_text(source_hash_=None):
     """The text of ddmr/generated.py: every role of every configuration and backend, each
     function once, under the hash of its sources."""
     seen = {}
-    for backend in BACKENDS:
+    for backend in (*BACKENDS, KERNEL_BACKEND):
         for config in configurations():
             for role in ROLES:
                 name = function_name(role, config, backend)

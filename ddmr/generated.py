@@ -53,10 +53,20 @@ __all__ = [
     'stage_printed_printed_A_numpy',
     'stage_point_A_corrected_C_numpy',
     'stage_point_A_corrected_A_numpy',
+    'kernel_corrected_corrected_C_numba',
+    'kernel_corrected_corrected_A_numba',
+    'kernel_corrected_printed_C_numba',
+    'kernel_corrected_printed_A_numba',
+    'kernel_printed_corrected_C_numba',
+    'kernel_printed_corrected_A_numba',
+    'kernel_printed_printed_C_numba',
+    'kernel_printed_printed_A_numba',
+    'kernel_point_A_corrected_C_numba',
+    'kernel_point_A_corrected_A_numba',
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '49d4a9ba6abc2dc6c6d4b8ff3ece7179'
+SOURCE_HASH = '582fe5874dcb81bc3fb9eed183ece672'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -950,3 +960,1073 @@ def stage_point_A_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, o
     x37 = omega*v
     x38 = c_tau0*x26 + c_tau3*omega**2
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
+
+
+def kernel_corrected_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_corrected_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_corrected_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_corrected_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_printed_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_printed_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_printed_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_printed_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_point_A_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd
+
+
+def kernel_point_A_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
+        rec, final, peaks, t_diverged):
+    n = robot0.shape[1]
+    n_steps = values.shape[0] - 1
+    n_stages = hb.shape[0]
+    for i in prange(n):
+        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
+        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
+        lim = limit[i]
+        s = numpy.empty(10)
+        z = numpy.empty(10)
+        new = numpy.empty(10)
+        K = numpy.empty((n_stages, 10))
+        sig = numpy.empty(21)
+        for r in range(7):
+            s[r] = robot0[r, i]
+        for r in range(3):
+            s[7 + r] = ref0[r, i]
+        alive = True
+        peak = 0.0
+        peak_cmd = 0.0
+        for step in range(n_steps + 1):
+            for j in range(1 if step == n_steps else n_stages):
+                if j == 0:
+                    for r in range(10):
+                        z[r] = s[r]
+                else:
+                    for r in range(10):
+                        acc = 0.0
+                        for l in range(j):
+                            acc += hA[j, l] * K[l, r]
+                        z[r] = s[r] + acc
+                v_r = values[step, j, 0]
+                omega_r = values[step, j, 1]
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                    values[step, j, 3], *p)
+                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
+                K[j, 0] = x_dot
+                K[j, 1] = y_dot
+                K[j, 2] = phi_dot
+                K[j, 3] = v_dot
+                K[j, 4] = omega_dot
+                K[j, 5] = theta_R_dot
+                K[j, 6] = theta_L_dot
+                K[j, 7] = x_r_dot
+                K[j, 8] = y_r_dot
+                K[j, 9] = phi_r_dot
+                if j == 0:
+                    a, b = abs(tau_R), abs(tau_L)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak = peak if m != m else max(peak, m)
+                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
+                    m = b if a != a else (a if b != b else max(a, b))
+                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    if step % k == 0 and codes.shape[0]:
+                        sig[0] = z[0]
+                        sig[1] = z[1]
+                        sig[2] = z[2]
+                        sig[3] = z[3]
+                        sig[4] = z[4]
+                        sig[5] = z[5]
+                        sig[6] = z[6]
+                        sig[7] = z[7]
+                        sig[8] = z[8]
+                        sig[9] = z[9]
+                        sig[10] = u1
+                        sig[11] = u2
+                        sig[12] = x_e
+                        sig[13] = y_e
+                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
+                        sig[15] = e4
+                        sig[16] = e5
+                        sig[17] = tau_R_cmd
+                        sig[18] = tau_L_cmd
+                        sig[19] = tau_R
+                        sig[20] = tau_L
+                        for c in range(codes.shape[0]):
+                            rec[c, i, step // k] = sig[codes[c]]
+            if step == n_steps:
+                break
+            for r in range(10):
+                acc = 0.0
+                for l in range(n_stages):
+                    acc += hb[l] * K[l, r]
+                new[r] = s[r] + acc
+            if alive:
+                ok = True
+                for r in range(10 if check_ref else 7):
+                    if not abs(new[r]) <= state_limit:
+                        ok = False
+                if not ok:
+                    alive = False
+                    t_diverged[i] = step * h + h
+            if not alive:
+                for r in range(7):
+                    new[r] = s[r]
+            for r in range(10):
+                s[r] = new[r]
+        for r in range(10):
+            final[r, i] = s[r]
+        peaks[0, i] = peak
+        peaks[1, i] = peak_cmd

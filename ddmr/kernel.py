@@ -1,0 +1,66 @@
+"""The compiled batch: the kernel of ddmr/generated.py (ddmr.codegen's role "kernel", generated
+with the rest of the loop's functions under the same SOURCE_HASH) compiled by Numba.
+
+The kernel is plain Python in the committed module; here it is compiled in nopython mode with the
+"math" backend's functions it calls, themselves compiled, as its globals.  Numba's own cache
+(cache=True) keeps the machine code beside the module (ddmr/__pycache__, or Numba's user-wide
+cache directory, NUMBA_CACHE_DIR, where that is not writable), keyed by the module's content:
+a regenerated module is compiled again.  Nothing else is cached, nothing is executed from a file.
+
+compiled(config) gives the kernel, or None and why not: Numba is not installed, or ddmr's sources
+are not the ones ddmr/generated.py was generated from (then the batch runs its NumPy path, as
+it does for what the kernel does not do: a torque disturbance).
+"""
+from __future__ import annotations
+
+import functools
+import importlib
+import math
+import types
+import warnings
+
+import numpy
+
+from . import codegen
+
+__all__ = ["compiled"]
+
+#: The "math" backend's roles the kernel calls.
+CALLEES = ("stage", "nu_dot", "reference_rates")
+
+
+@functools.lru_cache(maxsize=None)
+def compiled(config):
+    """(the compiled kernel of one LoopConfig, None) or (None, why it is unavailable).
+
+    Compiled on first call (a few seconds; from Numba's cache when it holds this module's
+    kernel); once per process and configuration.
+    """
+    if not codegen.current():
+        return None, ("ddmr's sources differ from those ddmr/generated.py was generated from "
+                      "(run make generate)")
+    try:
+        numba = importlib.import_module("numba")
+    except ImportError:
+        return None, "Numba is not installed (pip install numba)"
+    generated = importlib.import_module(f"{__package__}.generated")
+    # __name__: Numba's cache rebuilds a loaded function's environment from its module
+    namespace = {"__name__": generated.__name__, "math": math, "numpy": numpy,
+                 "prange": numba.prange}
+    for role in CALLEES:
+        name = codegen.function_name(role, config, "math")
+        namespace[name] = _jit(numba, getattr(generated, name))
+    plain = getattr(generated, codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
+    # the same code with the compiled callees as its globals (Numba reads them when it compiles)
+    kernel = types.FunctionType(plain.__code__, namespace, plain.__name__)
+    return _jit(numba, kernel, parallel=True), None
+
+
+def _jit(numba, function, **options):
+    """numba.njit(function) with Numba's cache, or without it where Numba has no writable cache
+    directory (a read-only install without NUMBA_CACHE_DIR): compiled in every process then."""
+    try:
+        return numba.njit(cache=True, **options)(function)
+    except RuntimeError as error:   # "cannot cache function ...: no locator available"
+        warnings.warn(f"the compiled batch is not cached: {error}", RuntimeWarning, stacklevel=3)
+        return numba.njit(**options)(function)
