@@ -588,8 +588,9 @@ def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid
     t_diverged = np.full(n, np.nan)
     # copies, C-ordered and writeable, so that every batch calls the one compiled signature
     robot0, ref0 = (np.array(np.broadcast_to(a, (len(a), n)), order="C") for a in (robot, ref))
-    kernel(robot0, ref0, stage, nu, values, np.array(h * A, order="C"), np.array(h * b), h, k,
-           limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
+    from .kernel import run
+    run(kernel, n, robot0, ref0, stage, nu, values, np.array(h * A, order="C"), np.array(h * b),
+        h, k, limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
     recorder.data = dict(zip(names, rec))
     recorder.peak, recorder.peak_cmd = peaks
     robot, ref = final[:len(ROBOT_STATE)], final[len(ROBOT_STATE):, :m]

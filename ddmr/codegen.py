@@ -346,7 +346,8 @@ def function_source(role, config, backend):
 
 
 #: The compiled batch's kernel (role "kernel"): every run of a batch integrated by the explicit
-#: Runge-Kutta method of ddmr.batch, one run after another (prange: over the cores), each stage
+#: Runge-Kutta method of ddmr.batch, runs lo..hi-1 one after another (ddmr.kernel gives each core
+#: its share of the runs, in threads: the kernel holds no GIL and writes only its runs), each stage
 #: evaluated by the "math" backend's stage, nu_dot and reference_rates of its configuration.  It
 #: does what ddmr.batch's NumPy path does, in the same order: the signals recorded at the first
 #: stage of every k-th step, the peak torques at the first stage of every step and at t_final, a
@@ -355,12 +356,11 @@ def function_source(role, config, backend):
 #: reference's values at every stage's time (the last row: t_final); `limit` is inf where there
 #: is none; `codes` are the recorded signals' positions in KERNEL_SIGNALS.
 _KERNEL = """
-def {name}(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def {name}(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = ({p})
         q = ({q})
         lim = limit[i]

@@ -66,7 +66,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '582fe5874dcb81bc3fb9eed183ece672'
+SOURCE_HASH = 'e388bc2ccee8642fba9a0b04ca2eccb7'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -962,12 +962,11 @@ def stage_point_A_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, o
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
 
 
-def kernel_corrected_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1069,12 +1068,11 @@ def kernel_corrected_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k,
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1176,12 +1174,11 @@ def kernel_corrected_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k,
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1283,12 +1280,11 @@ def kernel_corrected_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, l
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1390,12 +1386,11 @@ def kernel_corrected_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, l
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1497,12 +1492,11 @@ def kernel_printed_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, l
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1604,12 +1598,11 @@ def kernel_printed_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, l
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1711,12 +1704,11 @@ def kernel_printed_printed_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, lim
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1818,12 +1810,11 @@ def kernel_printed_printed_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, lim
         peaks[1, i] = peak_cmd
 
 
-def kernel_point_A_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
@@ -1925,12 +1916,11 @@ def kernel_point_A_corrected_C_numba(robot0, ref0, P, Q, values, hA, hb, h, k, l
         peaks[1, i] = peak_cmd
 
 
-def kernel_point_A_corrected_A_numba(robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref, codes,
-        rec, final, peaks, t_diverged):
-    n = robot0.shape[1]
+def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
+        codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
-    for i in prange(n):
+    for i in range(lo, hi):
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]

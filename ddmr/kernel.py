@@ -13,9 +13,11 @@ it does for what the kernel does not do: a torque disturbance).
 """
 from __future__ import annotations
 
+import concurrent.futures
 import functools
 import importlib
 import math
+import os
 import types
 import warnings
 
@@ -23,7 +25,7 @@ import numpy
 
 from . import codegen
 
-__all__ = ["compiled"]
+__all__ = ["compiled", "threads", "run"]
 
 #: The "math" backend's roles the kernel calls.
 CALLEES = ("stage", "nu_dot", "reference_rates")
@@ -45,15 +47,37 @@ def compiled(config):
         return None, "Numba is not installed (pip install numba)"
     generated = importlib.import_module(f"{__package__}.generated")
     # __name__: Numba's cache rebuilds a loaded function's environment from its module
-    namespace = {"__name__": generated.__name__, "math": math, "numpy": numpy,
-                 "prange": numba.prange}
+    namespace = {"__name__": generated.__name__, "math": math, "numpy": numpy}
     for role in CALLEES:
         name = codegen.function_name(role, config, "math")
         namespace[name] = _jit(numba, getattr(generated, name))
     plain = getattr(generated, codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
     # the same code with the compiled callees as its globals (Numba reads them when it compiles)
     kernel = types.FunctionType(plain.__code__, namespace, plain.__name__)
-    return _jit(numba, kernel, parallel=True), None
+    return _jit(numba, kernel, nogil=True), None
+
+
+def threads(n):
+    """How many threads run a batch of n runs: one per core this process may use, at most n."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cores = os.cpu_count() or 1
+    return max(1, min(n, cores))
+
+
+def run(kernel, n, *arguments):
+    """kernel(lo, hi, *arguments) over runs 0..n-1, the runs split into one contiguous share per
+    thread (threads(n)); the kernel releases the GIL, so the shares run on every core at once.
+    Each run writes only its own entries of the outputs, so the split does not change a bit."""
+    count = threads(n)
+    bounds = [n * j // count for j in range(count + 1)]
+    if count == 1:
+        kernel(0, n, *arguments)
+        return
+    with concurrent.futures.ThreadPoolExecutor(count) as pool:
+        for done in [pool.submit(kernel, lo, hi, *arguments) for lo, hi in zip(bounds, bounds[1:])]:
+            done.result()
 
 
 def _jit(numba, function, **options):
