@@ -32,8 +32,8 @@ from .simulation import MAX_OUTPUT_POINTS
 from .symbols import GAINS, PARAMETERS
 
 __all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "ENGINES", "FixedStep", "Torques",
-           "parameter_arrays", "BatchResult", "simulate_batch", "WORK_BYTES_PER_RUN",
-           "memory_limit"]
+           "parameter_arrays", "BatchResult", "simulate_batch", "STEP_FRACTION", "step_limit",
+           "WORK_BYTES_PER_RUN", "memory_limit"]
 
 #: The fields of RobotParameters, in the order the generated functions take them.
 FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
@@ -65,6 +65,9 @@ class FixedStep:
     step, output_step : float
         The integration step and the output grid step (s), > 0; both are shortened so that
         t_final is a whole number of output steps and an output step a whole number of steps.
+        The step must be within step_limit for every run's gains (else simulate_batch refuses
+        it, naming the run, the gains and the limit): beyond it a run comes back plausible and
+        wrong, or diverges.
     state_limit : float
         A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
         BatchResult.diverged; the others go on.
@@ -391,7 +394,8 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         Naming a bad input: an unknown name, a non-finite or non-positive parameter, parameters
         the model cannot be computed with (ddmr.numeric.LoopFunctions.arguments), arrays of
         different numbers of runs, a run that starts beyond the state limit, a reference that is
-        not 4 finite numbers at some stage, or a batch that would need more than memory_limit().
+        not 4 finite numbers at some stage, a step beyond step_limit for some run's gains, or a
+        batch that would need more than memory_limit().
 
     Examples
     --------
@@ -427,8 +431,9 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
     check_start(np.vstack(joined(robot, np.broadcast_to(ref, (len(REFERENCE_POSE), n)))),
                 solver.state_limit)
 
-    recorder = _Recorder(inputs.record, n, n_out)
     tableau = tableaus.TABLEAUS[solver.tableau]()
+    _check_step(inputs.controller, reference, t_out, h, solver.tableau, tableau)
+    recorder = _Recorder(inputs.record, n, n_out)
     kernel, fallback = _kernel(solver.engine, loop, torques)
     if kernel is not None:
         robot, ref, alive, t_diverged = _integrate_compiled(
@@ -452,6 +457,87 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
     return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
                        peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
                        loop=loop, settings=settings, engine=engine)
+
+
+#: The largest step a batch takes, as a fraction of the explicit method's stability limit for the
+#: controller's linearised loop (step_limit).  Gains k1 = k2 = k3 = k4 = k on the main scenario at
+#: 0.02 s with DOP853 (stability limit 6.39 / k s), against a step of 0.001 s: x off by 8e-5 m at
+#: k = 150 (0.47 of the limit), 1.5e-3 m at 200 (0.63), 0.078 m with a wrong peak torque at 250
+#: (0.78), diverged at 275 (0.86): the nonlinear loop's transient needs a margin the linear limit
+#: does not show.
+STEP_FRACTION = 0.5
+#: At most this many linearised loops (gains x reference samples) are solved for step_limit.
+_EIGEN_BUDGET = 200_000
+
+
+def step_limit(controller, reference, times, tableau="DOP853"):
+    """The largest step at which the explicit method resolves each run's closed loop: STEP_FRACTION
+    of its stability limit for the fastest mode of the controller's loop linearised at eps = 0
+    (ddmr.control.linearised_loop), over the reference's (v_r, omega_r) at `times`.
+
+    Parameters
+    ----------
+    controller : dict
+        {field: number or array over runs} with the gains k1..k4 (as simulate_batch checks them).
+    reference : callable
+        t -> (v_r, omega_r, v_r', omega_r').
+    times : array
+        Where the reference is sampled (thinned evenly if gains x samples exceed _EIGEN_BUDGET).
+    tableau : str
+        A key of ddmr.tableaus.TABLEAUS.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_runs,) or (1,): the step limit (s) of each run (inf if no mode limits it).
+    """
+    method = tableaus.TABLEAUS[tableau]()
+    gains = np.array(np.broadcast_arrays(*(np.asarray(controller[g.name], float) for g in GAINS)))
+    gains = gains.reshape(len(GAINS), -1)
+    unique, back = np.unique(gains.T, axis=0, return_inverse=True)
+    times = np.asarray(times, dtype=float)
+    if len(unique) * len(times) > _EIGEN_BUDGET:
+        times = times[np.linspace(0, len(times) - 1, max(2, _EIGEN_BUDGET // len(unique))).astype(int)]
+    samples = np.unique([check_reference(reference, t)[:2] for t in times], axis=0)
+    matrices = _linearised_loops(samples, unique)            # (gains, samples, 5, 5)
+    eigenvalues = np.linalg.eigvals(matrices).reshape(len(unique), -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        radius = tableaus.stability_radius(method, np.angle(eigenvalues) % (2 * np.pi))
+        limit = np.where(eigenvalues.real < 0, radius / np.abs(eigenvalues), np.inf)
+    return STEP_FRACTION * limit.min(axis=1)[back.ravel()], eigenvalues[back.ravel()]
+
+
+def _linearised_loops(samples, gains):
+    """The linearised loop's matrices (len(gains), len(samples), 5, 5) at each (v_r, omega_r) of
+    samples and gain row: it is affine in its arguments (checked), so built from its values at 0
+    and at the unit vectors instead of one call each."""
+    function = numeric.linearised_loop_function()
+    n_args = 2 + len(GAINS)
+    zero = np.asarray(function(*np.zeros(n_args)), dtype=float)
+    basis = np.array([function(*row) for row in np.eye(n_args)], dtype=float) - zero
+    probe = np.arange(1.0, n_args + 1)
+    if not np.allclose(function(*probe), zero + np.tensordot(probe, basis, 1), rtol=1e-14, atol=0):
+        raise RuntimeError("the linearised loop is no longer affine in (v_r, omega_r, gains)")
+    return (zero + np.tensordot(samples, basis[:2], 1)[None, :]
+            + np.tensordot(gains, basis[2:], 1)[:, None])
+
+
+def _check_step(controller, reference, t_out, h, name, tableau):
+    """Refuse a step beyond step_limit for some run (ValueError naming the run, its gains, the
+    step and the limit): the batch would return a plausible wrong run (issue 34, failure 5)."""
+    limits, eigenvalues = step_limit(controller, reference, t_out, name)
+    worst = int(np.argmin(limits))
+    beyond = int(np.sum(h > limits))
+    if beyond:
+        gains = ", ".join(f"{g.name} = {float(np.ravel(controller[g.name])[worst % np.size(controller[g.name])]):g}"
+                          for g in GAINS)
+        fastest = eigenvalues[worst][np.argmax(np.abs(eigenvalues[worst]))]
+        raise ValueError(
+            f"step {h:g} s is too large for run {worst}'s gains ({gains}) with {name}"
+            f"{f' (and for {beyond - 1} other runs)' if beyond > 1 else ''}: its loop linearised "
+            f"at eps = 0 has a mode at {fastest:.4g} 1/s, which allows steps up to "
+            f"{limits[worst]:.4g} s ({STEP_FRACTION:g} of the method's stability limit "
+            f"{limits[worst] / STEP_FRACTION:.4g} s); pass solver=FixedStep(step=...) at most that")
 
 
 #: Bytes a batch needs per run besides its recorded signals: the stages of the Runge-Kutta

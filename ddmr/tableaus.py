@@ -12,11 +12,12 @@ RK4: the classical 4-stage, 4th-order formula (the same reference, Sec. II.1).
 """
 from __future__ import annotations
 
+import functools
 from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["dop853", "rk4", "TABLEAUS", "step"]
+__all__ = ["dop853", "rk4", "TABLEAUS", "step", "stability_polynomial", "stability_radius"]
 
 #: DOP853's nodes c_1..c_12.
 _DOP853_C = (
@@ -164,3 +165,61 @@ def step(rates, t, state, h, tableau, work=None):
                                            for y, f in zip(state, flat))
         rates(t + c[j] * h, stage, tuple(k[j] for k in work))
     return tuple(y + (hb @ f).reshape(np.shape(y)) for y, f in zip(state, flat))
+
+
+def stability_polynomial(tableau):
+    """The coefficients g_0..g_s of the method's stability function R(z) = sum g_j z^j, lowest
+    first: one step of h on y' = lambda y multiplies y by R(h lambda).  For an explicit method
+    R(z) = 1 + sum_j z^j b^T A^(j-1) 1 (Hairer, Norsett and Wanner, Sec. IV.2), a polynomial.
+
+    Examples
+    --------
+    >>> [round(g, 12) for g in stability_polynomial(rk4())]   # 1 + z + z^2/2 + z^3/6 + z^4/24
+    [1.0, 1.0, 0.5, 0.166666666667, 0.041666666667]
+    """
+    A, b, _, _ = tableau
+    coefficients, power = [1.0], np.ones(len(b))
+    for _ in range(len(b)):
+        coefficients.append(float(b @ power))
+        power = A @ power
+    return coefficients
+
+
+#: The angles of the left half-plane on which stability_radius tabulates the boundary.
+_ANGLES = np.linspace(np.pi / 2, 3 * np.pi / 2, 721)
+
+
+def stability_radius(tableau, angle):
+    """The distance from 0 to the edge of the method's stability region |R(z)| <= 1 along the ray
+    z = r exp(i angle), for angles in [pi/2, 3 pi/2] (the left half-plane): the largest r such
+    that every r' <= r is stable (the first crossing, found on a grid of 0.01 and bisected;
+    tabulated every 1/4 degree and interpolated).
+
+    Examples
+    --------
+    >>> round(float(stability_radius(rk4(), np.pi)), 4)   # RK4 on the negative real axis
+    2.7853
+    """
+    table = _radius_table(tuple(stability_polynomial(tableau)))
+    return np.interp(np.asarray(angle, dtype=float), _ANGLES, table)
+
+
+@functools.lru_cache(maxsize=None)
+def _radius_table(coefficients):
+    """stability_radius on _ANGLES for the polynomial of `coefficients`."""
+    poly = np.polynomial.Polynomial(coefficients)
+    radii = np.arange(1, 2001) * 1e-2   # every method here has its region within |z| < 20
+    table = np.empty(len(_ANGLES))
+    for a, angle in enumerate(_ANGLES):
+        ray = np.exp(1j * angle)
+        outside = np.abs(poly(radii * ray)) > 1 + 1e-12
+        if not outside.any():
+            table[a] = radii[-1]
+            continue
+        first = int(np.argmax(outside))
+        low, high = (radii[first - 1] if first else 0.0), radii[first]
+        for _ in range(40):
+            middle = (low + high) / 2
+            low, high = (middle, high) if abs(poly(middle * ray)) <= 1 + 1e-12 else (low, middle)
+        table[a] = low
+    return table

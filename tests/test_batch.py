@@ -120,13 +120,16 @@ def test_runs_do_not_depend_on_the_other_runs_of_the_batch():
 
 
 def test_a_diverging_run_is_reported_by_index_and_the_others_go_on():
-    wild = dataclasses.replace(TABLE_I, k3=5e3, k4=5e3)  # far beyond the step's stability limit
-    run = batch.simulate_batch([TABLE_I, wild, MISMATCHED], t_final=2.0)  # perfect models
+    # a plant 30 times lighter than the controller believes: its loop is 30 times faster than the
+    # controller's gains say, beyond the step's stability limit where step_limit cannot see it
+    wild = dataclasses.replace(TABLE_I, **{f: getattr(TABLE_I, f) / 30
+                                           for f in ("m_a", "m_w", "I_a", "I_m", "I_w")})
+    run = batch.simulate_batch([TABLE_I, wild, MISMATCHED], TABLE_I, t_final=2.0)
     assert run.diverged.tolist() == [False, True, False]
     assert np.isnan(run.t_diverged[[0, 2]]).all() and 0 < run.t_diverged[1] <= 2.0
     late = run.t >= run.t_diverged[1]
     assert np.isnan(run["x"][1][late]).all() and np.isfinite(run["x"][1][~late]).all()
-    alone = batch.simulate_batch([TABLE_I, MISMATCHED], t_final=2.0)
+    alone = batch.simulate_batch([TABLE_I, MISMATCHED], TABLE_I, t_final=2.0)
     for name in STATE_NAMES:
         np.testing.assert_allclose(run[name][[0, 2]], alone[name], rtol=1e-13, atol=1e-13)
     assert math.isnan(metrics.settle_time(run)[1])
@@ -297,3 +300,46 @@ def test_the_memory_estimate_bounds_what_a_batch_allocates(monkeypatch):
     with pytest.raises(ValueError, match=r"1000 runs recording 1 signals at 26 output times need about "
                                          r".* GiB, more than the limit of .* GiB"):
         batch.simulate_batch(batch.parameter_arrays(m_a=masses), t_final=0.5, record=("x",))
+
+
+# --- the step against the explicit method's stability limit (issue 34, failure 5) -------------------
+
+STIFF = dataclasses.replace(TABLE_I, k1=250.0, k2=250.0, k3=250.0, k4=250.0)
+
+
+def test_gains_beyond_what_the_step_resolves_are_refused_naming_step_gains_and_limit():
+    # at 0.02 s these gains gave diverged=False, x off by 0.078 m and a peak torque of 3565 N m
+    # against 3076 (a step of 0.002 s): a plausible wrong run
+    with pytest.raises(ValueError, match=r"step 0\.02 s is too large for run 1's gains \(k1 = 250, "
+                                         r"k2 = 250, k3 = 250, k4 = 250\).*up to 0\.01\d+ s"):
+        batch.simulate_batch([TABLE_I, STIFF, TABLE_I], t_final=0.1)
+    with pytest.raises(ValueError, match="step 0.02 s is too large"):
+        batch.simulate_batch(STIFF, t_final=0.1, solver=FixedStep(engine="compiled"))
+
+
+def test_gains_within_the_limit_run_and_agree_with_a_fine_step():
+    gains = dataclasses.replace(TABLE_I, k1=150.0, k2=150.0, k3=150.0, k4=150.0)
+    coarse = batch.simulate_batch(gains, t_final=2.0, record=("x", "y"))
+    fine = batch.simulate_batch(gains, t_final=2.0, record=("x", "y"),
+                                solver=FixedStep(step=0.001, output_step=0.02))
+    for name in ("x", "y"):
+        assert np.max(np.abs(coarse[name] - fine[name])) < 1e-3, name
+
+
+@pytest.mark.parametrize("tableau", ["RK4", "DOP853"])
+def test_the_step_limit_is_where_the_method_stops_damping_the_fastest_linear_mode(tableau):
+    # independent of the stability polynomial: one step of tableaus.step on y' = lambda y for the
+    # fastest mode of the linearised loop, just inside and just outside twice the limit
+    gains = dict(k1=40.0, k2=60.0, k3=30.0, k4=80.0)
+    limit, eigenvalues = batch.step_limit(gains, paper_reference, [0.0, 1.0, 2.0], tableau)
+    method = batch.tableaus.TABLEAUS[tableau]()
+
+    def growth(h):
+        def rates(t, state, out):
+            out[0][:] = eigenvalues[0] * state[0]
+        y0 = np.ones(eigenvalues.shape[1], complex)
+        work = (np.empty((len(method[1]),) + y0.shape, complex),)
+        (y,) = batch.tableaus.step(rates, 0.0, (y0,), h, method, work)
+        return np.abs(y).max()
+    boundary = limit[0] / batch.STEP_FRACTION
+    assert growth(boundary * 0.999) <= 1.0 < growth(boundary * 1.001)
