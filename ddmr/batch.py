@@ -65,9 +65,9 @@ class FixedStep:
     step, output_step : float
         The integration step and the output grid step (s), > 0; both are shortened so that
         t_final is a whole number of output steps and an output step a whole number of steps.
-        The step must be within step_limit for every run's gains (else simulate_batch refuses
-        it, naming the run, the gains and the limit): beyond it a run comes back plausible and
-        wrong, or diverges.
+        A run whose gains need a smaller step (step_limit) is flagged in BatchResult.too_coarse
+        and given NaN for its numbers: beyond that limit it would come back plausible and
+        wrong, or diverge.
     state_limit : float
         A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
         BatchResult.diverged; the others go on.
@@ -306,10 +306,16 @@ class BatchResult:
     settings : dict
         How the batch was integrated: the solver's fields (the steps as used), t_final, n_runs,
         the torque limit, whether a disturbance was given, the engine that ran and, if the
-        compiled one was asked for and the NumPy path ran instead, why (``fallback``).
+        compiled one was asked for and the NumPy path ran instead, why (``fallback``), and
+        what is too coarse for its step (``too_coarse``: None, or the step, gains and limit).
     engine : {"numpy", "compiled"}
         Which computed the runs (FixedStep.engine, or "numpy" where the compiled kernel was
         unavailable).
+    too_coarse : numpy.ndarray
+        bool (n_runs,): the run's gains need a smaller step than the batch's (step_limit); its
+        data, final state and peaks are NaN (its numbers would be plausible and wrong, or it
+        diverges: diverged says which), and settings["too_coarse"] names the step, the worst
+        run's gains and its limit.
 
     Examples
     --------
@@ -330,6 +336,7 @@ class BatchResult:
     loop: LoopConfig
     settings: dict
     engine: str = "numpy"
+    too_coarse: np.ndarray = None
 
     @property
     def n_runs(self):
@@ -394,8 +401,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         Naming a bad input: an unknown name, a non-finite or non-positive parameter, parameters
         the model cannot be computed with (ddmr.numeric.LoopFunctions.arguments), arrays of
         different numbers of runs, a run that starts beyond the state limit, a reference that is
-        not 4 finite numbers at some stage, a step beyond step_limit for some run's gains, or a
-        batch that would need more than memory_limit().
+        not 4 finite numbers at some stage, or a batch that would need more than memory_limit().
 
     Examples
     --------
@@ -432,7 +438,7 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
                 solver.state_limit)
 
     tableau = tableaus.TABLEAUS[solver.tableau]()
-    _check_step(inputs.controller, reference, t_out, h, solver.tableau, tableau)
+    too_coarse, unresolved = _too_coarse(inputs.controller, reference, t_out, h, solver.tableau, n)
     recorder = _Recorder(inputs.record, n, n_out)
     kernel, fallback = _kernel(solver.engine, loop, torques)
     if kernel is not None:
@@ -447,16 +453,18 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
         recorder.keep(n_out, robot, ref, out, applied)
     engine = "numpy" if kernel is None else "compiled"
     diverged = ~alive
-    data = recorder.finish(t_out, diverged, t_diverged)
-    final = {name: np.broadcast_to(row, (n,)).copy()
+    data = recorder.finish(t_out, diverged, t_diverged, too_coarse)
+    final = {name: np.where(too_coarse, np.nan, np.broadcast_to(row, (n,)))
              for name, row in zip(STATE_NAMES, joined(robot, ref))}
     settings = dict(tableau=solver.tableau, t_final=t_final, step=h, output_step=t_final / n_out,
                     state_limit=solver.state_limit, n_runs=n, torque_limit=inputs.limit,
                     disturbance=torques.disturbance is not None, engine=engine,
-                    fallback=fallback)
-    return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
-                       peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
-                       loop=loop, settings=settings, engine=engine)
+                    fallback=fallback, too_coarse=unresolved)
+    return BatchResult(t=t_out, data=data, final=final,
+                       peak_abs_tau=np.where(too_coarse, np.nan, recorder.peak),
+                       peak_abs_tau_cmd=np.where(too_coarse, np.nan, recorder.peak_cmd),
+                       diverged=diverged, t_diverged=t_diverged, loop=loop, settings=settings,
+                       engine=engine, too_coarse=too_coarse)
 
 
 #: The largest step a batch takes, as a fraction of the explicit method's stability limit for the
@@ -522,22 +530,26 @@ def _linearised_loops(samples, gains):
             + np.tensordot(gains, basis[2:], 1)[:, None])
 
 
-def _check_step(controller, reference, t_out, h, name, tableau):
-    """Refuse a step beyond step_limit for some run (ValueError naming the run, its gains, the
-    step and the limit): the batch would return a plausible wrong run (issue 34, failure 5)."""
+def _too_coarse(controller, reference, t_out, h, name, n):
+    """(which runs' gains need a step below h (step_limit), None or what says so: the step, the
+    worst run's gains and its limit).  Such a run would come back plausible and wrong (issue 34,
+    failure 5) or diverge: simulate_batch flags it and gives it no numbers."""
     limits, eigenvalues = step_limit(controller, reference, t_out, name)
     worst = int(np.argmin(limits))
     beyond = int(np.sum(h > limits))
+    mask = np.broadcast_to(h > limits, (n,)).copy()
     if beyond:
         gains = ", ".join(f"{g.name} = {float(np.ravel(controller[g.name])[worst % np.size(controller[g.name])]):g}"
                           for g in GAINS)
         fastest = eigenvalues[worst][np.argmax(np.abs(eigenvalues[worst]))]
-        raise ValueError(
+        return mask, (
             f"step {h:g} s is too large for run {worst}'s gains ({gains}) with {name}"
             f"{f' (and for {beyond - 1} other runs)' if beyond > 1 else ''}: its loop linearised "
             f"at eps = 0 has a mode at {fastest:.4g} 1/s, which allows steps up to "
             f"{limits[worst]:.4g} s ({STEP_FRACTION:g} of the method's stability limit "
-            f"{limits[worst] / STEP_FRACTION:.4g} s); pass solver=FixedStep(step=...) at most that")
+            f"{limits[worst] / STEP_FRACTION:.4g} s): its numbers are NaN (too_coarse); pass "
+            f"solver=FixedStep(step=...) at most that")
+    return mask, None
 
 
 #: Bytes a batch needs per run besides its recorded signals: the stages of the Runge-Kutta
@@ -629,8 +641,9 @@ class _Recorder:
             else:
                 array[:, j] = out[STAGE[name]]
 
-    def finish(self, t_out, diverged, t_diverged):
-        """The recorded arrays, NaN after each diverged run's divergence, read-only."""
+    def finish(self, t_out, diverged, t_diverged, too_coarse):
+        """The recorded arrays, NaN after each diverged run's divergence and throughout a run too
+        coarse for its step, read-only."""
         if diverged.any():
             late = t_out[None, :] >= t_diverged[diverged][:, None]
             for array in self.data.values():
@@ -638,6 +651,7 @@ class _Recorder:
                 block[late] = np.nan
                 array[diverged] = block
         for array in self.data.values():
+            array[too_coarse] = np.nan
             array.flags.writeable = False
         return self.data
 

@@ -7,6 +7,7 @@ from ddmr.batch itself.
 """
 import dataclasses
 import math
+import re
 
 import numpy as np
 import pytest
@@ -307,14 +308,24 @@ def test_the_memory_estimate_bounds_what_a_batch_allocates(monkeypatch):
 STIFF = dataclasses.replace(TABLE_I, k1=250.0, k2=250.0, k3=250.0, k4=250.0)
 
 
-def test_gains_beyond_what_the_step_resolves_are_refused_naming_step_gains_and_limit():
+@pytest.mark.parametrize("engine", ["numpy", "compiled"])
+def test_gains_beyond_what_the_step_resolves_are_flagged_with_no_numbers(engine):
     # at 0.02 s these gains gave diverged=False, x off by 0.078 m and a peak torque of 3565 N m
     # against 3076 (a step of 0.002 s): a plausible wrong run
-    with pytest.raises(ValueError, match=r"step 0\.02 s is too large for run 1's gains \(k1 = 250, "
-                                         r"k2 = 250, k3 = 250, k4 = 250\).*up to 0\.01\d+ s"):
-        batch.simulate_batch([TABLE_I, STIFF, TABLE_I], t_final=0.1)
-    with pytest.raises(ValueError, match="step 0.02 s is too large"):
-        batch.simulate_batch(STIFF, t_final=0.1, solver=FixedStep(engine="compiled"))
+    solver = FixedStep(engine=engine)
+    run = batch.simulate_batch([TABLE_I, STIFF, MISMATCHED], t_final=0.5, solver=solver)
+    assert run.too_coarse.tolist() == [False, True, False] and not run.diverged.any()
+    assert re.fullmatch(r"step 0\.02 s is too large for run 1's gains \(k1 = 250, k2 = 250, "
+                        r"k3 = 250, k4 = 250\) with DOP853: .* allows steps up to 0\.01\d+ s .*",
+                        run.settings["too_coarse"])
+    for name in batch.RECORDABLE:
+        assert np.isnan(run[name][1]).all(), name
+    assert np.isnan([run.final["x"][1], run.peak_abs_tau[1], run.peak_abs_tau_cmd[1]]).all()
+    assert math.isnan(metrics.settle_time(run)[1])
+    others = batch.simulate_batch([TABLE_I, MISMATCHED], t_final=0.5, solver=solver)
+    assert not others.too_coarse.any() and others.settings["too_coarse"] is None
+    for name in batch.RECORDABLE:
+        np.testing.assert_allclose(run[name][[0, 2]], others[name], rtol=1e-13, atol=1e-13)
 
 
 def test_gains_within_the_limit_run_and_agree_with_a_fine_step():

@@ -1,0 +1,174 @@
+"""ddmr.kernel and FixedStep(engine="compiled"): the compiled batch computes the NumPy path's runs
+to 1e-12 of each signal's scale, is a Numba dispatcher with one signature, runs the same bits
+whatever the split over threads, and falls back to the NumPy path, saying why, where it cannot
+run.  The expected values come from the NumPy path (tests/test_batch.py checks that one against
+solve_ivp and a scalar loop), never from the kernel.
+"""
+import dataclasses
+import os
+import pathlib
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from ddmr import TABLE_I, batch, codegen, kernel
+from ddmr.batch import FixedStep, Torques
+from ddmr.codegen import LoopConfig
+from ddmr.scenario import Start
+
+numba = pytest.importorskip("numba")
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+COMPILED = FixedStep(engine="compiled")
+#: Every value of every LoopConfig field, in three configurations (each compiles in 2-3 s).
+CONFIGS = [LoopConfig(), LoopConfig(law="printed", error_pose="printed", plant_point="A"),
+           LoopConfig(law="point_A", plant_point="A")]
+#: Five runs: the plant's mass and the controller's k1 varied, one run starting off the path.
+PLANTS = batch.parameter_arrays(TABLE_I, m_a=[8.0, 9.0, 10.0, 11.0, 12.0])
+CONTROLLERS = batch.parameter_arrays(TABLE_I, k1=[2.0, 3.0, 5.0, 4.0, 1.0])
+START = Start(pose=([0.0, 0.0, 0.3, 0.0, 0.0], 0.0, 0.0))
+
+
+def scale(run, name):
+    """A signal's scale: its largest magnitude over the batch.  An applied torque is the commanded
+    one clipped (1-Lipschitz), so its rounding is that of the commanded torque, whose scale it
+    takes (under a limit of 1 N m the point-A law commands 39 N m: 2e-12 N m apart)."""
+    source = f"{name}_cmd" if name in ("tau_R", "tau_L") else name
+    return np.nanmax(np.abs(run[source]))
+
+
+@pytest.mark.parametrize("limit", [None, [1.0, 2.0, 1.5, np.inf, 3.0]], ids=["free", "limited"])
+@pytest.mark.parametrize("loop", CONFIGS, ids=lambda c: f"{c.law}-{c.error_pose}-{c.plant_point}")
+def test_the_compiled_batch_agrees_with_the_numpy_path_to_1e_12_of_each_signals_scale(loop, limit):
+    kwargs = dict(loop=loop, torques=Torques(limit=limit), start=START, t_final=2.0)
+    expected = batch.simulate_batch(PLANTS, CONTROLLERS, **kwargs)
+    run = batch.simulate_batch(PLANTS, CONTROLLERS, solver=COMPILED, **kwargs)
+    assert run.engine == run.settings["engine"] == "compiled" and run.settings["fallback"] is None
+    for name in batch.RECORDABLE:
+        assert np.array_equal(np.isnan(run[name]), np.isnan(expected[name])), name
+        error = np.nanmax(np.abs(run[name] - expected[name]))
+        assert error <= 1e-12 * scale(expected, name), (name, error)
+    for name, value in expected.final.items():
+        np.testing.assert_allclose(run.final[name], value, rtol=0,
+                                   atol=1e-12 * np.max(np.abs(value)))
+    for peak in ("peak_abs_tau", "peak_abs_tau_cmd"):
+        np.testing.assert_allclose(getattr(run, peak), getattr(expected, peak), rtol=1e-12)
+    assert np.array_equal(run.diverged, expected.diverged)
+
+
+def test_a_diverging_run_and_a_reference_started_per_run_agree_too():
+    light = dataclasses.replace(TABLE_I, **{f: getattr(TABLE_I, f) / 30
+                                            for f in ("m_a", "m_w", "I_a", "I_m", "I_w")})
+    kwargs = dict(start=Start(reference_pose=([0.0, 0.5, 0.0], 0.0, -1.0)), t_final=1.0,
+                  solver=FixedStep(tableau="RK4", step=0.01))
+    expected = batch.simulate_batch([TABLE_I, light, TABLE_I], TABLE_I, **kwargs)
+    run = batch.simulate_batch([TABLE_I, light, TABLE_I], TABLE_I,
+                               **{**kwargs, "solver": dataclasses.replace(kwargs["solver"],
+                                                                          engine="compiled")})
+    assert run.diverged.tolist() == expected.diverged.tolist() == [False, True, False]
+    np.testing.assert_array_equal(run.t_diverged, expected.t_diverged)
+    for name in batch.RECORDABLE:
+        assert np.array_equal(np.isnan(run[name]), np.isnan(expected[name])), name
+        assert np.nanmax(np.abs(run[name] - expected[name])) <= 1e-12 * scale(expected, name)
+
+
+def test_the_kernel_is_a_numba_dispatcher_compiled_once_for_every_batch():
+    # inputs broadcast or read-only, shared or per run, any recording: all copied to one layout,
+    # so the kernel has one signature, none of its arrays read-only
+    for kwargs in (dict(record=()), dict(record=("x", "tau_R")),
+                   dict(start=Start(pose=(np.broadcast_to(0.0, (3,)), 0.0, 0.0))),
+                   dict(torques=Torques(limit=np.broadcast_to(2.0, (3,))))):
+        batch.simulate_batch(t_final=0.1, solver=COMPILED, **kwargs)
+    compiled, why = kernel.compiled(LoopConfig())
+    assert why is None
+    assert isinstance(compiled, numba.core.registry.CPUDispatcher)
+    assert compiled.py_func.__name__ == codegen.function_name("kernel", LoopConfig(), "numba")
+    assert len(compiled.signatures) == 1
+    arrays = [t for t in compiled.signatures[0] if isinstance(t, numba.types.Array)]
+    assert arrays and all(t.mutable for t in arrays)
+    assert compiled.targetoptions.get("nogil") is True
+
+
+def test_the_split_over_threads_changes_no_bit(monkeypatch):
+    plants = batch.parameter_arrays(TABLE_I, m_a=np.linspace(8.0, 12.0, 7))
+    runs = []
+    for count in (1, 3, 7):
+        monkeypatch.setattr(kernel, "threads", lambda n, count=count: count)
+        runs.append(batch.simulate_batch(plants, TABLE_I, t_final=0.5, solver=COMPILED))
+    for run in runs[1:]:
+        for name in batch.RECORDABLE:
+            np.testing.assert_array_equal(run[name], runs[0][name])
+
+
+@pytest.fixture
+def fresh_kernels():
+    kernel.compiled.cache_clear()
+    yield
+    kernel.compiled.cache_clear()
+
+
+def test_sources_not_those_generated_from_fall_back_to_numpy_saying_why(monkeypatch,
+                                                                         fresh_kernels):
+    monkeypatch.setattr(codegen, "current", lambda: False)
+    run = batch.simulate_batch(t_final=0.2, solver=COMPILED)
+    assert run.engine == run.settings["engine"] == "numpy"
+    assert "make generate" in run.settings["fallback"]
+    expected = batch.simulate_batch(t_final=0.2)
+    np.testing.assert_array_equal(run["x"], expected["x"])
+
+
+def test_numba_missing_falls_back_to_numpy_saying_why(monkeypatch, fresh_kernels):
+    monkeypatch.setitem(sys.modules, "numba", None)   # import numba raises ImportError
+    run = batch.simulate_batch(t_final=0.2, solver=COMPILED)
+    assert run.engine == "numpy" and "Numba is not installed" in run.settings["fallback"]
+
+
+def test_a_disturbance_runs_on_the_numpy_path_saying_why():
+    run = batch.simulate_batch(t_final=0.2, solver=COMPILED,
+                               torques=Torques(disturbance=lambda t: (0.1, 0.0)))
+    assert run.engine == "numpy" and "disturbance" in run.settings["fallback"]
+
+
+def test_the_numpy_engine_says_so_with_no_fallback():
+    run = batch.simulate_batch(t_final=0.1)
+    assert run.engine == "numpy" and run.settings["fallback"] is None
+
+
+def test_an_unknown_engine_is_refused_naming_it():
+    with pytest.raises(ValueError, match="engine"):
+        FixedStep(engine="fortran")
+
+
+#: Compiles the main configuration's kernel in a fresh process and prints the seconds it took.
+_COMPILE = """
+    import time
+    import numpy
+    from ddmr import kernel
+    from ddmr.batch import FixedStep, simulate_batch
+    from ddmr.codegen import LoopConfig
+    simulate_batch(t_final=0.1)            # ddmr's own first-call costs, outside the timing
+    cpu, wall = time.process_time(), time.perf_counter()
+    compiled, why = kernel.compiled(LoopConfig())   # imports Numba, compiles or loads
+    run = simulate_batch(t_final=0.1, solver=FixedStep(engine="compiled"))
+    assert why is None and run.engine == "compiled"
+    print(time.process_time() - cpu, time.perf_counter() - wall)
+"""
+
+
+@pytest.mark.slow
+def test_compilation_is_bounded_cold_and_cached_by_numba_warm(tmp_path):
+    # the CPU seconds of the process (the compiler is single-threaded): what a quiet machine takes
+    # in wall time, where a machine shared with other jobs (as the test suite's) stretches it
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    seconds = []
+    for _ in range(2):   # cold: an empty cache directory; warm: the same one, filled
+        result = subprocess.run([sys.executable, "-c", textwrap.dedent(_COMPILE)], cwd=ROOT,
+                                env=env, capture_output=True, text=True, timeout=600)
+        assert result.returncode == 0, result.stderr[-3000:]
+        seconds.append([float(word) for word in result.stdout.split()[-2:]])
+    (cold, _), (warm, _) = seconds
+    assert cold <= 20.0 and warm < 1.0, seconds
+    assert any((tmp_path / "numba").rglob("*.nbi")), "Numba's cache index was not written"
