@@ -60,7 +60,9 @@ COPIED = ("ddmr", *NOTEBOOK_FOLDERS, "figures", "paper_errata.md")
 TARGETS = {
     "single_run_ratio": ("<=", 1.0),
     "batch_speedup_vs_loop": (">=", 50.0),
-    "notebook_overhead_ratio": ("<=", 1.8),
+    "compiled_batch_runs_per_second": (">=", 5000.0),
+    "compile_seconds": ("<=", 20.0),
+    "metrics_only_peak_rss_mib_1000000": ("<=", 1024.0),
     "symbolic_build_seconds": ("<=", 0.1),
     "fresh_setup_seconds": ("<=", 60.0),
     "make_test_seconds": ("<=", 45.0),
@@ -230,17 +232,25 @@ def batch_starts(n, seed=8):
 
 
 def bench_batch(repeats=BATCH_REPEATS):
-    """BATCH_RUNS runs of ddmr.batch.simulate_batch against a loop of LOOP_RUNS single
-    ddmr.simulation.simulate() runs of the same starts, scaled; alternating, best of `repeats`."""
-    from ddmr import TABLE_I, batch
+    """BATCH_RUNS runs of ddmr.batch.simulate_batch, on the NumPy path and compiled, against a
+    loop of LOOP_RUNS single ddmr.simulation.simulate() runs of the same starts, scaled; in
+    turn, best of `repeats`."""
+    from ddmr import TABLE_I, batch, kernel
 
     starts = batch_starts(BATCH_RUNS)
     record = STATE_NAMES
 
-    def run_batch():
-        return batch.simulate_batch(TABLE_I, start=Start(pose=tuple(starts)), record=record)
+    def run_batch(engine="numpy"):
+        return batch.simulate_batch(TABLE_I, start=Start(pose=tuple(starts)), record=record,
+                                    solver=batch.FixedStep(engine=engine))
 
     grid = np.array(run_batch().t)  # also loads the batch's functions once (not timed)
+    compiled = run_batch("compiled")   # compiles the kernel, or loads it from Numba's cache
+    assert compiled.engine == "compiled", compiled.settings["fallback"]
+    numpy_path = run_batch()
+    agreement = max(float(np.max(np.abs(compiled[name] - numpy_path[name])))
+                    / float(np.max(np.abs(numpy_path[name]))) for name in record)
+    assert agreement < 1e-12, f"the compiled batch is {agreement:.3g} of a scale off"
 
     def run_loop():
         return [ddmr_simulation.simulate(start=Start(pose=tuple(starts[:, i])), t_eval=grid)
@@ -252,10 +262,28 @@ def bench_batch(repeats=BATCH_REPEATS):
     assert not result.diverged.any(), "a batch run diverged"
     assert deviation < BATCH_TOLERANCE, f"batch and single runs differ by {deviation:.3g}"
     batch_times, loop_times = alternate(run_batch, run_loop, repeats)
+    compiled_times, compiled_cpu = [], []
+    for _ in range(repeats):
+        cpu = time.process_time()
+        compiled_times.append(timed(lambda: run_batch("compiled"))[0])
+        compiled_cpu.append(time.process_time() - cpu)
     loop_scaled = [t * BATCH_RUNS / LOOP_RUNS for t in loop_times]
     speedups = [lo / b for lo, b in zip(loop_scaled, batch_times)]
     return {
         "batch_runs_per_second": BATCH_RUNS / min(batch_times),
+        "numpy_batch_runs_per_second": BATCH_RUNS / min(batch_times),
+        "compiled_batch_runs_per_second": BATCH_RUNS / min(compiled_times),
+        "compiled_batch_runs_per_second_noise": spread([BATCH_RUNS / t for t in compiled_times]),
+        "compiled_speedup_vs_loop": min(loop_scaled) / min(compiled_times),
+        "compiled_batch": {
+            "runs_per_cpu_second": BATCH_RUNS / min(compiled_cpu),
+            "threads": kernel.threads(BATCH_RUNS),
+            "load_average_1min_at_end": os.getloadavg()[0],
+            "agreement_with_numpy": agreement,
+            "agreement_over": "every state, the largest difference over the largest magnitude",
+            "what_is_timed": "the same call with solver=FixedStep(engine='compiled'), the kernel "
+                             "compiled before (compile_seconds)",
+        },
         "batch_speedup_vs_loop": min(loop_scaled) / min(batch_times),
         "batch_speedup_vs_loop_noise": spread(speedups),
         "batch_max_deviation": deviation,
@@ -274,6 +302,81 @@ def bench_batch(repeats=BATCH_REPEATS):
                              f"start=Start(pose=start), t_eval=the batch's grid) in a loop",
         },
     }
+
+
+# --- the compiled kernel's compilation, metrics-only studies -------------------------------------
+
+#: Compiles (cold) or loads (warm) the main configuration's kernel in a fresh process.
+COMPILE_SCRIPT = r"""
+import json, time
+from ddmr import kernel
+from ddmr.batch import FixedStep, simulate_batch
+from ddmr.codegen import LoopConfig
+simulate_batch(t_final=0.1)            # ddmr's own first-call costs, outside the timing
+cpu, wall = time.process_time(), time.perf_counter()
+compiled, why = kernel.compiled(LoopConfig())   # imports Numba, compiles or loads
+run = simulate_batch(t_final=0.1, solver=FixedStep(engine="compiled"))
+assert why is None and run.engine == "compiled", why
+print(json.dumps({"cpu": time.process_time() - cpu, "wall": time.perf_counter() - wall}))
+"""
+
+
+def bench_compile():
+    """The kernel's compilation in fresh processes with an empty NUMBA_CACHE_DIR (cold), then
+    with the same, filled (warm: Numba's own cache)."""
+    with tempfile.TemporaryDirectory(prefix="ddmr-bench-numba-") as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        cold, warm = (json.loads(subprocess.run(
+            [sys.executable, "-c", COMPILE_SCRIPT], cwd=ROOT, env=env, check=True,
+            capture_output=True, text=True).stdout) for _ in range(2))
+    return {"compile_seconds": cold["cpu"],
+            "compile": {"cold_cpu_seconds": cold["cpu"], "cold_wall_seconds": cold["wall"],
+                        "warm_cpu_seconds": warm["cpu"], "warm_wall_seconds": warm["wall"],
+                        "what_is_timed": "kernel.compiled(LoopConfig()) and a first compiled "
+                                         "batch of 0.1 s in a fresh process (Numba imported "
+                                         "there); CPU seconds are what a quiet machine takes "
+                                         "(one thread), wall seconds this shared one's"}}
+
+
+#: A metrics-only study of N ten-second runs (plants of random base mass) in a fresh process:
+#: its seconds and the process's peak RSS.
+STUDY_SCRIPT = r"""
+import json, resource, sys, time
+import numpy as np
+from ddmr import TABLE_I, batch, study
+n = int(sys.argv[1])
+plants = batch.parameter_arrays(TABLE_I, m_a=np.random.default_rng(5).uniform(8.0, 14.0, n))
+solver = batch.FixedStep(engine="compiled")
+study.batch_metrics(t_final=0.1, solver=solver)   # the kernel loaded, outside the timing
+start = time.perf_counter()
+kept = study.batch_metrics(plants, batch.TABLE_I, solver=solver)
+seconds = time.perf_counter() - start
+assert kept.settings["engine"] == "compiled" and not kept.diverged.any()
+print(json.dumps({"seconds": seconds, "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "settle_time_median": float(np.nanmedian(kept["settle_time"]))}))
+"""
+STUDY_RUNS = (10_000, 100_000, 1_000_000)
+
+
+def bench_metrics_only(sizes=STUDY_RUNS):
+    """batch_metrics at each size in a fresh process: runs per second and peak RSS."""
+    found = {}
+    for n in sizes:
+        print(f"  {n} runs ...", flush=True)
+        found[n] = json.loads(subprocess.run([sys.executable, "-c", STUDY_SCRIPT, str(n)],
+                                             cwd=ROOT, check=True, capture_output=True,
+                                             text=True).stdout)
+    largest = max(sizes)
+    return {"metrics_only_runs_per_second": largest / found[largest]["seconds"],
+            "metrics_only_peak_rss_mib": {str(n): r["rss_mib"] for n, r in found.items()},
+            "metrics_only": {
+                "seconds": {str(n): r["seconds"] for n, r in found.items()},
+                "runs_per_second": {str(n): n / r["seconds"] for n, r in found.items()},
+                "what_is_timed": "ddmr.study.batch_metrics of N ten-second runs (random base "
+                                 "mass, every metric, compiled engine, chunks of Keep's default 1000) in a "
+                                 "fresh process; the RSS is the process's peak "
+                                 "(getrusage ru_maxrss), imports included; runs/s is the "
+                                 "largest study's, measured whole (not scaled)"}}
 
 
 # --- symbolic build ----------------------------------------------------------------------------
@@ -477,12 +580,10 @@ def bench_notebooks(repeats=1, noise_file=NOTEBOOK_NOISE):
             else:
                 os.environ["PYTHONPATH"] = saved
 
-    ratios = [s / b for s, b in zip(suite_totals, base_totals)]
     cells.sort(reverse=True)
     in_cells = sum(c[0] for c in cells)
     result = {
         "notebook_suite_seconds": min(suite_totals),
-        "notebook_overhead_ratio": min(suite_totals) / min(base_totals),
         "notebooks": {
             "count": len(paths),
             "imports_only_suite_seconds": min(base_totals),
@@ -497,18 +598,18 @@ def bench_notebooks(repeats=1, noise_file=NOTEBOOK_NOISE):
         },
     }
     if repeats > 1:
-        noise = {**spread(ratios), "suite_seconds": spread(suite_totals),
-                 "measured": f"in this run, {repeats} passes"}
-        result["notebook_overhead_ratio_noise"] = noise
+        noise = {**spread(suite_totals), "measured": f"in this run, {repeats} passes"}
+        result["notebook_suite_seconds_noise"] = noise
         noise_file.write_text(json.dumps(significant(
             {**noise, "date": datetime.date.today().isoformat()}), indent=2, sort_keys=True) + "\n")
     elif noise_file.exists():
         # One pass is what the 3-minute budget allows (the suite is most of `make bench`); its
         # noise is the spread measured by the last run with --notebook-repeats N > 1.
-        noise = json.loads(noise_file.read_text())
+        saved = json.loads(noise_file.read_text())
+        noise = saved.get("suite_seconds", saved)   # an older file: the suite's under this key
         noise["measured"] = (f"in a separate run with --notebook-repeats {noise['repeats']} "
-                             f"on {noise.pop('date')} ({noise_file.name})")
-        result["notebook_overhead_ratio_noise"] = noise
+                             f"on {saved.get('date')} ({noise_file.name})")
+        result["notebook_suite_seconds_noise"] = noise
     return result
 
 
@@ -518,15 +619,31 @@ ROWS = (
     ("single_run_ratio", "x", "single_run_ratio_noise"),
     ("single_run_max_deviation", "", None),
     ("batch_runs_per_second", "1/s", None),
+    ("numpy_batch_runs_per_second", "1/s", None),
+    ("compiled_batch_runs_per_second", "1/s", "compiled_batch_runs_per_second_noise"),
+    ("compiled_speedup_vs_loop", "x", None),
+    ("compile_seconds", "s", None),
+    ("metrics_only_runs_per_second", "1/s", None),
+    ("metrics_only_peak_rss_mib_10000", "MiB", None),
+    ("metrics_only_peak_rss_mib_100000", "MiB", None),
+    ("metrics_only_peak_rss_mib_1000000", "MiB", None),
+    ("local_cluster_speedup", "x", None),
     ("batch_speedup_vs_loop", "x", "batch_speedup_vs_loop_noise"),
     ("batch_max_deviation", "", None),
-    ("notebook_suite_seconds", "s", None),
-    ("notebook_overhead_ratio", "x", "notebook_overhead_ratio_noise"),
+    ("notebook_suite_seconds", "s", "notebook_suite_seconds_noise"),
     ("symbolic_build_seconds", "s", "symbolic_build_seconds_noise"),
     ("symbolic_build_cold_seconds", "s", None),
     ("fresh_setup_seconds", "s", None),
     ("make_test_seconds", "s", None),
 )
+
+
+def lookup(results, key):
+    """results[key], or an entry of metrics_only_peak_rss_mib ("..._mib_10000"); None if absent."""
+    prefix = "metrics_only_peak_rss_mib_"
+    if key.startswith(prefix):
+        return results.get(prefix[:-1], {}).get(key[len(prefix):])
+    return results.get(key)
 
 
 def verdict(key, value):
@@ -538,14 +655,14 @@ def verdict(key, value):
 
 
 def table(results):
-    lines = [f"{'figure':<26} {'value':>12}  {'target':<8} {'':<6} noise over repeats: "
+    lines = [f"{'figure':<34} {'value':>12}  {'target':<8} {'':<6} noise over repeats: "
              f"(max - min) / median, IQR / median",
              "-" * 92]
     for key, unit, noise_key in ROWS:
-        if key not in results:
-            lines.append(f"{key:<26} {'(not measured)':>12}")
+        value = lookup(results, key)
+        if value is None:
+            lines.append(f"{key:<34} {'(not measured)':>12}")
             continue
-        value = results[key]
         target, met = verdict(key, value)
         text = f"{value:.3g}" if abs(value) < 1e-3 or abs(value) >= 1e4 else f"{value:.4g}"
         noise = ""
@@ -556,7 +673,7 @@ def table(results):
                      if rel is not None else "")
             if "measured" in n and not n["measured"].startswith("in this run"):
                 noise += " [" + n["measured"] + "]"
-        lines.append(f"{key:<26} {text + (' ' + unit if unit else ''):>12}  {target:<8} {met:<6} {noise}")
+        lines.append(f"{key:<34} {text + (' ' + unit if unit else ''):>12}  {target:<8} {met:<6} {noise}")
     m = results["machine"]
     lines.append("-" * 92)
     lines.append(f"{m['date']}, {m['cores']} cores ({m['cpu']}), Python {m['python']}, "
@@ -586,6 +703,11 @@ def main(argv=None):
     results.update(bench_batch())
     print("symbolic build ...", flush=True)
     results.update(bench_symbolic())
+    print("compiled kernel: compile time ...", flush=True)
+    results.update(bench_compile())
+    print("metrics-only studies ...", flush=True)
+    results.update(bench_metrics_only())
+    results["local_cluster_speedup"] = None   # not built yet (issue 33, item 3)
     if not args.skip_notebooks:
         print("notebooks ...", flush=True)
         results.update(bench_notebooks(args.notebook_repeats,

@@ -439,8 +439,8 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
 
     tableau = tableaus.TABLEAUS[solver.tableau]()
     too_coarse, unresolved = _too_coarse(inputs.controller, reference, t_out, h, solver.tableau, n)
-    recorder = _Recorder(inputs.record, n, n_out)
     kernel, fallback = _kernel(solver.engine, loop, torques)
+    recorder = _Recorder(inputs.record, n, n_out, allocate=kernel is None)
     if kernel is not None:
         robot, ref, alive, t_diverged = _integrate_compiled(
             kernel, robot, ref, (arguments_.stage, arguments_.nu), reference, tableau,
@@ -619,9 +619,10 @@ def _right_hand_side(functions, args, plant_args, reference, limit, disturbance_
 class _Recorder:
     """The recorded signals on the output grid, and the peak torques over every stage start."""
 
-    def __init__(self, record, n, n_out):
-        self.n_out = n_out
-        self.data = {name: np.full((n, n_out + 1), np.nan) for name in record}
+    def __init__(self, record, n, n_out, allocate=True):
+        self.n_out = n_out   # allocate=False: the compiled kernel's arrays replace data
+        self.data = {name: np.full((n, n_out + 1), np.nan) if allocate else None
+                     for name in record}
         self.peak, self.peak_cmd = np.zeros(n), np.zeros(n)
 
     def keep(self, j, robot, ref, out, applied):
@@ -683,7 +684,7 @@ def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid
     limits = np.full(n, np.inf) if limit is None else np.array(np.broadcast_to(limit, (n,)), float)
     names = tuple(recorder.data)
     codes = np.array([KERNEL_SIGNALS.index(name) for name in names], dtype=np.int64)
-    rec = np.full((len(names), n, recorder.n_out + 1), np.nan)
+    rec = np.empty((len(names), n, recorder.n_out + 1))   # the kernel writes every entry
     final, peaks = np.empty((len(STATE_NAMES), n)), np.empty((2, n))
     t_diverged = np.full(n, np.nan)
     # copies, C-ordered and writeable, so that every batch calls the one compiled signature

@@ -58,7 +58,7 @@ class Keep:
     """
 
     metrics: tuple = METRICS
-    chunk: int = 2000
+    chunk: int = 1000
     progress: object = None
 
     def __post_init__(self):
