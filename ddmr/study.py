@@ -95,7 +95,8 @@ class Metrics:
         return self.values[name]
 
 
-def batch_metrics(plant_params=batch.TABLE_I, controller_params=None, *, keep=Keep(), **options):
+def batch_metrics(plant_params=batch.TABLE_I, controller_params=None, *, keep=Keep(), cluster=None,
+                  **options):
     """simulate_batch's runs, chunk by chunk, reduced to the numbers of `keep` per run.
 
     Parameters
@@ -104,6 +105,12 @@ def batch_metrics(plant_params=batch.TABLE_I, controller_params=None, *, keep=Ke
         As simulate_batch's (numbers or arrays over runs, in any of its forms).
     keep : Keep, optional
         The numbers kept, the chunk size, the progress bar.
+    cluster : None, "local", str or dask.distributed.Client, optional
+        Where the chunks run: None, in this process one after another; "local", on a Dask
+        LocalCluster of one single-threaded worker process per core, bound to 127.0.0.1 with no
+        dashboard, started and closed here; a scheduler's address ("tcp://host:8786"), or a
+        Client.  Each run's numbers are the same wherever its chunk ran (with the compiled
+        engine, bit for bit, whatever the chunking).  Needs the "cluster" extra (dask).
     **options
         simulate_batch's keyword arguments (reference, t_final, start, loop, torques, solver);
         not record (the study chooses it).  A disturbance must return the same values for every
@@ -129,6 +136,10 @@ def batch_metrics(plant_params=batch.TABLE_I, controller_params=None, *, keep=Ke
     [False, False, False]
     """
     of_type("keep", keep, Keep, "such as Keep(metrics=('settle_time',), chunk=1000)")
+    if not (cluster is None or cluster == "local" or isinstance(cluster, str)
+            or type(cluster).__name__ == "Client"):
+        raise TypeError(f"cluster must be None, 'local', a scheduler's address or a "
+                        f"dask.distributed.Client, got {cluster!r}")
     if "record" in options:
         raise ValueError("batch_metrics chooses what the batch records; name the numbers to keep "
                          "in keep=Keep(metrics=...) instead of record=")
@@ -148,27 +159,77 @@ def batch_metrics(plant_params=batch.TABLE_I, controller_params=None, *, keep=Ke
                          "run, not arrays over runs (a chunk cannot slice them)")
     n = inputs.n
     record = tuple(dict.fromkeys(s for name in keep.metrics for s in NEEDS[name]))
+    tasks = _tasks(inputs, controller_params is not None, options, record, keep)
     values = {name: np.full(n, np.nan) for name in keep.metrics}
     diverged, too_coarse = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
     settings = None
     with _progress(n, keep.progress) as bar:
-        for lo in range(0, n, keep.chunk):
-            hi = min(n, lo + keep.chunk)
-            run = batch.simulate_batch(
-                _sliced(inputs.plant, lo, hi, n),
-                None if controller_params is None else _sliced(inputs.controller, lo, hi, n),
-                reference=options["reference"], t_final=options["t_final"],
-                start=_start_slice(options["start"], lo, hi, n), loop=options["loop"],
-                torques=dataclasses.replace(options["torques"],
-                                            limit=_cut(inputs.limit, lo, hi, n)),
-                record=record, solver=options["solver"])
-            for name, value in _reduce(run, keep.metrics, inputs.plant, lo, hi, n).items():
+        for lo, hi, got, chunk_diverged, chunk_too_coarse, chunk_settings in _results(tasks, cluster):
+            for name, value in got.items():
                 values[name][lo:hi] = value
-            diverged[lo:hi], too_coarse[lo:hi] = run.diverged, run.too_coarse
-            settings = settings or dict(run.settings, n_runs=n, chunk=keep.chunk)
-            del run   # before the next chunk is made: one chunk's signals alive at a time
+            diverged[lo:hi], too_coarse[lo:hi] = chunk_diverged, chunk_too_coarse
+            settings = settings or dict(chunk_settings, n_runs=n, chunk=keep.chunk)
             bar.update(hi - lo)
     return Metrics(values, diverged, too_coarse, settings)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Task:
+    """One chunk's inputs: what a worker process needs (pickled by Dask)."""
+
+    plant: dict
+    controller: object
+    options: dict
+    record: tuple
+    names: tuple
+    lo: int
+    hi: int
+
+
+def _tasks(inputs, controller_given, options, record, keep):
+    """The _Task of every chunk of keep.chunk runs, in order (made as they are asked for)."""
+    n = inputs.n
+    for lo in range(0, n, keep.chunk):
+        hi = min(n, lo + keep.chunk)
+        yield _Task(_sliced(inputs.plant, lo, hi, n),
+                    _sliced(inputs.controller, lo, hi, n) if controller_given else None,
+                    dict(options, start=_start_slice(options["start"], lo, hi, n),
+                         torques=dataclasses.replace(options["torques"],
+                                                     limit=_cut(inputs.limit, lo, hi, n))),
+                    record, keep.metrics, lo, hi)
+
+
+def _chunk(task):
+    """(lo, hi, {name: array over the chunk}, diverged, too_coarse, settings) of one chunk: its
+    batch, reduced at once (the batch's signals are gone when this returns)."""
+    run = batch.simulate_batch(task.plant, task.controller, record=task.record, **task.options)
+    got = _reduce(run, task.names, task.plant)
+    return task.lo, task.hi, got, run.diverged, run.too_coarse, run.settings
+
+
+def _results(tasks, cluster):
+    """_chunk of every task: here one after another, or on a Dask cluster as they finish."""
+    if cluster is None:
+        yield from map(_chunk, tasks)
+        return
+    from dask.distributed import Client, LocalCluster, as_completed
+    if isinstance(cluster, Client):
+        yield from _gathered(cluster, tasks, as_completed)
+        return
+    if cluster == "local":
+        with LocalCluster(host="127.0.0.1", dashboard_address=None, processes=True,
+                          threads_per_worker=1) as local, Client(local) as client:
+            yield from _gathered(client, tasks, as_completed)
+        return
+    with Client(cluster) as client:
+        yield from _gathered(client, tasks, as_completed)
+
+
+def _gathered(client, tasks, as_completed):
+    futures = [client.submit(_chunk, task, pure=False) for task in tasks]
+    for future in as_completed(futures):
+        yield future.result()
+        future.release()
 
 
 _BATCH_PARAMETERS = inspect.signature(batch.simulate_batch).parameters
@@ -190,7 +251,7 @@ def _start_slice(start, lo, hi, n):
                     for field in ("pose", "velocity", "reference_pose")})
 
 
-def _reduce(run, names, plant, lo, hi, n):
+def _reduce(run, names, plant):
     """{name: array over the chunk's runs} from one chunk's BatchResult."""
     out = {}
     with np.errstate(invalid="ignore"):
@@ -204,7 +265,7 @@ def _reduce(run, names, plant, lo, hi, n):
             elif name in ("peak_abs_tau", "peak_abs_tau_cmd"):
                 out[name] = getattr(run, name)
             else:
-                out[name] = _friction_needed(run, _sliced(plant, lo, hi, n))
+                out[name] = _friction_needed(run, plant)
     return out
 
 

@@ -116,3 +116,29 @@ def test_a_progress_bar_when_asked_and_none_off_a_terminal(capsys):
 def test_bad_input_is_named(call, error, message):
     with pytest.raises(error, match=message):
         call()
+
+
+@pytest.mark.slow
+def test_two_worker_processes_give_the_runs_of_one_process_bit_for_bit():
+    distributed = pytest.importorskip("dask.distributed")
+    # friction_needed left out: each worker would build its multipliers in SymPy (seconds)
+    plants, controllers, options = _inputs(12)
+    options["solver"] = FixedStep(engine="compiled")
+    names = tuple(name for name in study.METRICS if name != "friction_needed")
+    here = study.batch_metrics(plants, controllers, keep=Keep(names, chunk=5), **options)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        pids = set(client.run(lambda: __import__("os").getpid()).values())
+        there = study.batch_metrics(plants, controllers, keep=Keep(names, chunk=3),
+                                    cluster=client, **options)
+    assert len(pids) == 2 and __import__("os").getpid() not in pids
+    assert there.settings["engine"] == "compiled"
+    for name in names:
+        np.testing.assert_array_equal(there[name], here[name])
+    np.testing.assert_array_equal(there.diverged, here.diverged)
+
+
+def test_a_cluster_of_the_wrong_kind_is_named():
+    with pytest.raises(TypeError, match="cluster must be"):
+        study.batch_metrics(cluster=2)
