@@ -12,6 +12,12 @@ single run   ddmr.simulation.simulate() of the main scenario (Sec. V: DOP853, rt
              solve_ivp method, tolerances and output grid; best of several alternating runs.
 batch        ddmr.batch.simulate_batch() of 1000 runs against a loop of single
              ddmr.simulation.simulate() runs (a subset of the same runs, scaled to 1000).
+compiled     the same batch with FixedStep(engine="compiled") (ddmr.kernel), its agreement with
+             the NumPy path, and the kernel's compilation in fresh processes (cold: an empty
+             NUMBA_CACHE_DIR; warm: the same, filled).
+metrics      ddmr.study.batch_metrics of 1e4, 1e5 and 1e6 ten-second runs, each in a fresh
+             process: runs/s and the process's peak RSS; then the same study of 8000 runs in
+             this process against a Dask LocalCluster of 2 worker processes.
 notebooks    every notebook of the project (the Makefile's list) executed with nbclient, each in
              a fresh kernel, in a temporary copy of the repository (so the repository is left
              untouched), against notebooks that only import what each of ours imports.
@@ -379,6 +385,37 @@ def bench_metrics_only(sizes=STUDY_RUNS):
                                  "largest study's, measured whole (not scaled)"}}
 
 
+CLUSTER_RUNS = 8000
+
+
+def bench_local_cluster(n=CLUSTER_RUNS, workers=2):
+    """The same metrics-only study in this process and on a LocalCluster of `workers` worker
+    processes (started, and warmed by a small study, before the timing); in turn, best of 2."""
+    from dask.distributed import Client, LocalCluster
+
+    from ddmr import TABLE_I, batch, study
+
+    plants = batch.parameter_arrays(TABLE_I, m_a=np.random.default_rng(5).uniform(8.0, 14.0, n))
+    solver = batch.FixedStep(engine="compiled")
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        def here():
+            return study.batch_metrics(plants, TABLE_I, solver=solver)
+
+        def there():
+            return study.batch_metrics(plants, TABLE_I, solver=solver, cluster=client)
+        for warm in (study.batch_metrics, lambda **k: study.batch_metrics(cluster=client, **k)):
+            warm(t_final=0.5, solver=solver)   # kernels and multipliers loaded everywhere
+        one, many = alternate(here, there, 2)
+        same = all(np.array_equal(here()[k], there()[k], equal_nan=True) for k in study.METRICS)
+    return {"local_cluster_speedup": min(one) / min(many),
+            "local_cluster": {"runs": n, "workers": workers, "one_process_seconds": spread(one),
+                              "cluster_seconds": spread(many), "same_numbers_bit_for_bit": same,
+                              "what_is_timed": "ddmr.study.batch_metrics of N ten-second runs "
+                                               "(compiled, every metric, chunks of 1000) in this "
+                                               "process against cluster=Client(LocalCluster)"}}
+
+
 # --- symbolic build ----------------------------------------------------------------------------
 
 BUILD_SCRIPT = r"""
@@ -707,7 +744,8 @@ def main(argv=None):
     results.update(bench_compile())
     print("metrics-only studies ...", flush=True)
     results.update(bench_metrics_only())
-    results["local_cluster_speedup"] = None   # not built yet (issue 33, item 3)
+    print("LocalCluster ...", flush=True)
+    results.update(bench_local_cluster())
     if not args.skip_notebooks:
         print("notebooks ...", flush=True)
         results.update(bench_notebooks(args.notebook_repeats,
