@@ -27,11 +27,6 @@ from . import codegen
 
 __all__ = ["compiled", "threads", "run"]
 
-#: LLVM's licences for the kernel: reassociate, contract to fused multiply-adds, reciprocals, no
-#: signed zeros; not "nnan"/"ninf" (the kernel tests for NaN: a diverging run, an unlimited
-#: torque).  Measured: 2133 against 1756 runs per CPU-second (one thread, 10 s runs, nothing
-#: recorded), x within 1e-14 of the NumPy path either way.
-FASTMATH = frozenset({"reassoc", "contract", "arcp", "nsz"})
 #: The "math" backend's roles the kernel calls.
 CALLEES = ("stage", "nu_dot", "reference_rates")
 
@@ -59,7 +54,7 @@ def compiled(config):
     plain = getattr(generated, codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
     # the same code with the compiled callees as its globals (Numba reads them when it compiles)
     kernel = types.FunctionType(plain.__code__, namespace, plain.__name__)
-    return _jit(numba, kernel, nogil=True, fastmath=set(FASTMATH)), None
+    return _jit(numba, kernel, nogil=True), None
 
 
 def threads(n):
