@@ -506,7 +506,8 @@ def step_limit(controller, reference, times, tableau="DOP853"):
     times = np.asarray(times, dtype=float)
     if len(unique) * len(times) > _EIGEN_BUDGET:
         times = times[np.linspace(0, len(times) - 1, max(2, _EIGEN_BUDGET // len(unique))).astype(int)]
-    samples = np.unique([check_reference(reference, t)[:2] for t in times], axis=0)
+    samples = np.unique([(values.v_r, values.omega_r)
+                         for values in (check_reference(reference, t) for t in times)], axis=0)
     matrices = _linearised_loops(samples, unique)            # (gains, samples, 5, 5)
     eigenvalues = np.linalg.eigvals(matrices).reshape(len(unique), -1)
     with np.errstate(divide="ignore", invalid="ignore"):
