@@ -21,7 +21,7 @@ import numpy as np
 
 from . import numeric, tableaus
 from .checks import choice, column, of_type, positive, real
-from .codegen import KERNEL_SIGNALS, LoopConfig
+from .codegen import KERNEL_SIGNALS, LINEARISED_ARGS, LoopConfig
 from .control import wrap_angle
 from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, REFERENCE_VALUES,
                      ROBOT_STATE, STAGE, STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES,
@@ -521,6 +521,9 @@ def _linearised_loops(samples, gains):
     samples and gain row: it is affine in its arguments (checked), so built from its values at 0
     and at the unit vectors instead of one call each."""
     function = numeric.linearised_loop_function()
+    if tuple(map(str, LINEARISED_ARGS)) != ("v_r", "omega_r", *(g.name for g in GAINS)):
+        raise RuntimeError(f"the linearised loop's arguments are {LINEARISED_ARGS}, not "
+                           f"(v_r, omega_r, *gains)")
     n_args = 2 + len(GAINS)
     zero = np.asarray(function(*np.zeros(n_args)), dtype=float)
     basis = np.array([function(*row) for row in np.eye(n_args)], dtype=float) - zero
