@@ -10,6 +10,10 @@ a regenerated module is compiled again.  Nothing else is cached, nothing is exec
 compiled(config) gives the kernel, or None and why not: Numba is not installed, or ddmr's sources
 are not the ones ddmr/generated.py was generated from (then the batch runs its NumPy path, as
 it does for what the kernel does not do: a torque disturbance).
+
+The kernel is serial and releases the GIL (nogil); run() gives each core a contiguous share of
+the runs in a thread.  Numba's parallel=True (prange) did the same but took 7-9 s of CPU to
+compile a configuration, against 2.5-4 s.
 """
 from __future__ import annotations
 
