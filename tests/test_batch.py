@@ -308,7 +308,7 @@ def test_the_memory_estimate_bounds_what_a_batch_allocates(monkeypatch):
 STIFF = dataclasses.replace(TABLE_I, k1=250.0, k2=250.0, k3=250.0, k4=250.0)
 
 
-@pytest.mark.parametrize("engine", ["numpy", "compiled"])
+@pytest.mark.parametrize("engine", ["numpy", pytest.param("compiled", marks=pytest.mark.slow)])
 def test_gains_beyond_what_the_step_resolves_are_flagged_with_no_numbers(engine):
     # at 0.02 s these gains gave diverged=False, x off by 0.078 m and a peak torque of 3565 N m
     # against 3076 (a step of 0.002 s): a plausible wrong run
@@ -328,6 +328,7 @@ def test_gains_beyond_what_the_step_resolves_are_flagged_with_no_numbers(engine)
         np.testing.assert_allclose(run[name][[0, 2]], others[name], rtol=1e-13, atol=1e-13)
 
 
+@pytest.mark.slow
 def test_gains_within_the_limit_run_and_agree_with_a_fine_step():
     gains = dataclasses.replace(TABLE_I, k1=150.0, k2=150.0, k3=150.0, k4=150.0)
     coarse = batch.simulate_batch(gains, t_final=2.0, record=("x", "y"))

@@ -40,6 +40,7 @@ def scale(run, name):
     return np.nanmax(np.abs(run[source]))
 
 
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
 @pytest.mark.parametrize("limit", [None, [1.0, 2.0, 1.5, np.inf, 3.0]], ids=["free", "limited"])
 @pytest.mark.parametrize("loop", CONFIGS, ids=lambda c: f"{c.law}-{c.error_pose}-{c.plant_point}")
 def test_the_compiled_batch_agrees_with_the_numpy_path_to_1e_12_of_each_signals_scale(loop, limit):
@@ -59,6 +60,7 @@ def test_the_compiled_batch_agrees_with_the_numpy_path_to_1e_12_of_each_signals_
     assert np.array_equal(run.diverged, expected.diverged)
 
 
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
 def test_a_diverging_run_and_a_reference_started_per_run_agree_too():
     light = dataclasses.replace(TABLE_I, **{f: getattr(TABLE_I, f) / 30
                                             for f in ("m_a", "m_w", "I_a", "I_m", "I_w")})
@@ -75,6 +77,7 @@ def test_a_diverging_run_and_a_reference_started_per_run_agree_too():
         assert np.nanmax(np.abs(run[name] - expected[name])) <= 1e-12 * scale(expected, name)
 
 
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
 def test_the_kernel_is_a_numba_dispatcher_compiled_once_for_every_batch():
     # inputs broadcast or read-only, shared or per run, any recording: all copied to one layout,
     # so the kernel has one signature, none of its arrays read-only
@@ -92,6 +95,7 @@ def test_the_kernel_is_a_numba_dispatcher_compiled_once_for_every_batch():
     assert compiled.targetoptions.get("nogil") is True
 
 
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
 def test_the_split_over_threads_changes_no_bit(monkeypatch):
     plants = batch.parameter_arrays(TABLE_I, m_a=np.linspace(8.0, 12.0, 7))
     runs = []
@@ -110,6 +114,7 @@ def fresh_kernels():
     kernel.compiled.cache_clear()
 
 
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
 def test_sources_not_those_generated_from_fall_back_to_numpy_saying_why(monkeypatch,
                                                                          fresh_kernels):
     monkeypatch.setattr(codegen, "current", lambda: False)

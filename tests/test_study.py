@@ -46,6 +46,7 @@ def _inputs(n):
     return plants, controllers, options
 
 
+@pytest.mark.slow
 def test_each_runs_numbers_are_those_of_one_batch_of_all_the_runs():
     plants, controllers, options = _inputs(7)
     kept = study.batch_metrics(plants, controllers, keep=Keep(chunk=3), **options)
@@ -63,6 +64,7 @@ def test_each_runs_numbers_are_those_of_one_batch_of_all_the_runs():
         assert kept["friction_needed"][i] == pytest.approx(alone["friction_needed"][0], rel=1e-12)
 
 
+@pytest.mark.slow
 def test_the_chunking_changes_no_bit_on_the_compiled_engine():
     plants, controllers, options = _inputs(9)
     options["solver"] = FixedStep(engine="compiled")
@@ -74,6 +76,7 @@ def test_the_chunking_changes_no_bit_on_the_compiled_engine():
             np.testing.assert_array_equal(other[name], runs[0][name])
 
 
+@pytest.mark.slow
 def test_a_study_runs_in_chunks_and_keeps_no_chunk(monkeypatch):
     # what bounds its working memory (benchmarks/run.py measures the peak RSS at 1e4-1e6 runs):
     # every batch of at most Keep.chunk runs, and none alive when the next one starts
