@@ -20,20 +20,20 @@ from collections.abc import Mapping
 import numpy as np
 
 from . import numeric, tableaus
-from .checks import column, of_type, positive, real
-from .codegen import LoopConfig
+from .checks import choice, column, of_type, positive, real
+from .codegen import KERNEL_SIGNALS, LINEARISED_ARGS, LoopConfig
 from .control import wrap_angle
-from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, ROBOT_STATE, STAGE,
-                     STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES, VELOCITY, arguments,
-                     check_reference, check_start, joined, positions)
+from .layout import (KINEMATIC, LAW_OUTPUTS, RATES, REFERENCE_POSE, REFERENCE_VALUES,
+                     ROBOT_STATE, STAGE, STATE_LIMIT, STATE_NAMES, TORQUE_OUTPUTS, TORQUES,
+                     VELOCITY, arguments, check_reference, check_start, joined, positions)
 from .parameters import TABLE_I, RobotParameters, robot_parameters
 from .scenario import T_FINAL, Start, paper_reference
 from .simulation import MAX_OUTPUT_POINTS
 from .symbols import GAINS, PARAMETERS
 
-__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "FixedStep", "Torques",
-           "parameter_arrays", "BatchResult", "simulate_batch", "WORK_BYTES_PER_RUN",
-           "memory_limit"]
+__all__ = ["FIELDS", "BATCH_SIGNAL_NAMES", "RECORDABLE", "ENGINES", "FixedStep", "Torques",
+           "parameter_arrays", "BatchResult", "simulate_batch", "STEP_FRACTION", "step_limit",
+           "WORK_BYTES_PER_RUN", "memory_limit"]
 
 #: The fields of RobotParameters, in the order the generated functions take them.
 FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
@@ -43,6 +43,8 @@ FIELDS = tuple(s.name for s in PARAMETERS + GAINS)
 BATCH_SIGNAL_NAMES = LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")
 #: What simulate_batch can record on its output grid (all by default).
 RECORDABLE = STATE_NAMES + BATCH_SIGNAL_NAMES
+#: How a batch is computed (FixedStep.engine): NumPy over all runs, or the compiled kernel.
+ENGINES = ("numpy", "compiled")
 
 
 # --- the options ----------------------------------------------------------------------------------
@@ -63,9 +65,19 @@ class FixedStep:
     step, output_step : float
         The integration step and the output grid step (s), > 0; both are shortened so that
         t_final is a whole number of output steps and an output step a whole number of steps.
+        A run whose gains need a smaller step (step_limit) is flagged in BatchResult.too_coarse
+        and given NaN for its numbers: beyond that limit it would come back plausible and
+        wrong, or diverge.
     state_limit : float
         A run whose state becomes non-finite or exceeds this magnitude is frozen and flagged in
         BatchResult.diverged; the others go on.
+    engine : {"numpy", "compiled"}
+        "numpy": every stage one call of the generated NumPy functions over all runs.
+        "compiled": the same method over the same generated expressions, compiled by Numba
+        (ddmr.kernel), run by run on every core; where it is unavailable (Numba not installed,
+        ddmr's sources not those of ddmr/generated.py, a torque disturbance) the NumPy path runs
+        and BatchResult.engine and settings["fallback"] say so.  The first compiled batch of a
+        configuration compiles it (seconds; then from Numba's cache).
 
     Raises
     ------
@@ -77,8 +89,10 @@ class FixedStep:
     step: float = 0.02
     output_step: float = 0.02
     state_limit: float = STATE_LIMIT
+    engine: str = "numpy"
 
     def __post_init__(self):
+        choice("engine", self.engine, ENGINES)
         if self.tableau not in tableaus.TABLEAUS:
             raise ValueError(f"tableau must be one of {tuple(tableaus.TABLEAUS)}, got {self.tableau!r}")
         for name in ("step", "output_step", "state_limit"):
@@ -291,7 +305,17 @@ class BatchResult:
         The law, the error pose and the plant point of every run.
     settings : dict
         How the batch was integrated: the solver's fields (the steps as used), t_final, n_runs,
-        the torque limit and whether a disturbance was given.
+        the torque limit, whether a disturbance was given, the engine that ran and, if the
+        compiled one was asked for and the NumPy path ran instead, why (``fallback``), and
+        what is too coarse for its step (``too_coarse``: None, or the step, gains and limit).
+    engine : {"numpy", "compiled"}
+        Which computed the runs (FixedStep.engine, or "numpy" where the compiled kernel was
+        unavailable).
+    too_coarse : numpy.ndarray
+        bool (n_runs,): the run's gains need a smaller step than the batch's (step_limit); its
+        data, final state and peaks are NaN (its numbers would be plausible and wrong, or it
+        diverges: diverged says which), and settings["too_coarse"] names the step, the worst
+        run's gains and its limit.
 
     Examples
     --------
@@ -311,6 +335,8 @@ class BatchResult:
     t_diverged: np.ndarray
     loop: LoopConfig
     settings: dict
+    engine: str = "numpy"
+    too_coarse: np.ndarray = None
 
     @property
     def n_runs(self):
@@ -411,22 +437,123 @@ def simulate_batch(plant_params=TABLE_I, controller_params=None, *, reference=pa
     check_start(np.vstack(joined(robot, np.broadcast_to(ref, (len(REFERENCE_POSE), n)))),
                 solver.state_limit)
 
-    recorder = _Recorder(inputs.record, n, n_out)
-    robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, tableaus.TABLEAUS[solver.tableau](),
-                                               n_steps, k, h, solver.state_limit, recorder)
-    with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
-        out, applied = rhs(t_final, robot, ref, np.empty_like(robot), np.empty_like(ref))
-    recorder.keep(n_out, robot, ref, out, applied)
+    tableau = tableaus.TABLEAUS[solver.tableau]()
+    too_coarse, unresolved = _too_coarse(inputs.controller, reference, t_out, h, solver.tableau, n)
+    kernel, fallback = _kernel(solver.engine, loop, torques)
+    recorder = _Recorder(inputs.record, n, n_out, allocate=kernel is None)
+    if kernel is not None:
+        robot, ref, alive, t_diverged = _integrate_compiled(
+            kernel, robot, ref, (arguments_.stage, arguments_.nu), reference, tableau,
+            (n_steps, k, h, t_final), inputs.limit, solver.state_limit, recorder)
+    else:
+        robot, ref, alive, t_diverged = _integrate(rhs, robot, ref, tableau, n_steps, k, h,
+                                                   solver.state_limit, recorder)
+        with np.errstate(all="ignore"):  # a diverged (frozen) run may hold inf
+            out, applied = rhs(t_final, robot, ref, np.empty_like(robot), np.empty_like(ref))
+        recorder.keep(n_out, robot, ref, out, applied)
+    engine = "numpy" if kernel is None else "compiled"
     diverged = ~alive
-    data = recorder.finish(t_out, diverged, t_diverged)
-    final = {name: np.broadcast_to(row, (n,)).copy()
+    data = recorder.finish(t_out, diverged, t_diverged, too_coarse)
+    final = {name: np.where(too_coarse, np.nan, np.broadcast_to(row, (n,)))
              for name, row in zip(STATE_NAMES, joined(robot, ref))}
     settings = dict(tableau=solver.tableau, t_final=t_final, step=h, output_step=t_final / n_out,
                     state_limit=solver.state_limit, n_runs=n, torque_limit=inputs.limit,
-                    disturbance=torques.disturbance is not None)
-    return BatchResult(t=t_out, data=data, final=final, peak_abs_tau=recorder.peak,
-                       peak_abs_tau_cmd=recorder.peak_cmd, diverged=diverged, t_diverged=t_diverged,
-                       loop=loop, settings=settings)
+                    disturbance=torques.disturbance is not None, engine=engine,
+                    fallback=fallback, too_coarse=unresolved)
+    return BatchResult(t=t_out, data=data, final=final,
+                       peak_abs_tau=np.where(too_coarse, np.nan, recorder.peak),
+                       peak_abs_tau_cmd=np.where(too_coarse, np.nan, recorder.peak_cmd),
+                       diverged=diverged, t_diverged=t_diverged, loop=loop, settings=settings,
+                       engine=engine, too_coarse=too_coarse)
+
+
+#: The largest step a batch takes, as a fraction of the explicit method's stability limit for the
+#: controller's linearised loop (step_limit).  Gains k1 = k2 = k3 = k4 = k on the main scenario at
+#: 0.02 s with DOP853 (stability limit 6.39 / k s), against a step of 0.001 s: x off by 8e-5 m at
+#: k = 150 (0.47 of the limit), 1.5e-3 m at 200 (0.63), 0.078 m with a wrong peak torque at 250
+#: (0.78), diverged at 275 (0.86): the nonlinear loop's transient needs a margin the linear limit
+#: does not show.
+STEP_FRACTION = 0.5
+#: At most this many linearised loops (gains x reference samples) are solved for step_limit.
+_EIGEN_BUDGET = 200_000
+
+
+def step_limit(controller, reference, times, tableau="DOP853"):
+    """The largest step at which the explicit method resolves each run's closed loop: STEP_FRACTION
+    of its stability limit for the fastest mode of the controller's loop linearised at eps = 0
+    (ddmr.control.linearised_loop), over the reference's (v_r, omega_r) at `times`.
+
+    Parameters
+    ----------
+    controller : dict
+        {field: number or array over runs} with the gains k1..k4 (as simulate_batch checks them).
+    reference : callable
+        t -> (v_r, omega_r, v_r', omega_r').
+    times : array
+        Where the reference is sampled (thinned evenly if gains x samples exceed _EIGEN_BUDGET).
+    tableau : str
+        A key of ddmr.tableaus.TABLEAUS.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_runs,) or (1,): the step limit (s) of each run (inf if no mode limits it).
+    """
+    method = tableaus.TABLEAUS[tableau]()
+    gains = np.array(np.broadcast_arrays(*(np.asarray(controller[g.name], float) for g in GAINS)))
+    gains = gains.reshape(len(GAINS), -1)
+    unique, back = np.unique(gains.T, axis=0, return_inverse=True)
+    times = np.asarray(times, dtype=float)
+    if len(unique) * len(times) > _EIGEN_BUDGET:
+        times = times[np.linspace(0, len(times) - 1, max(2, _EIGEN_BUDGET // len(unique))).astype(int)]
+    samples = np.unique([(values.v_r, values.omega_r)
+                         for values in (check_reference(reference, t) for t in times)], axis=0)
+    matrices = _linearised_loops(samples, unique)            # (gains, samples, 5, 5)
+    eigenvalues = np.linalg.eigvals(matrices).reshape(len(unique), -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        radius = tableaus.stability_radius(method, np.angle(eigenvalues) % (2 * np.pi))
+        limit = np.where(eigenvalues.real < 0, radius / np.abs(eigenvalues), np.inf)
+    return STEP_FRACTION * limit.min(axis=1)[back.ravel()], eigenvalues[back.ravel()]
+
+
+def _linearised_loops(samples, gains):
+    """The linearised loop's matrices (len(gains), len(samples), 5, 5) at each (v_r, omega_r) of
+    samples and gain row: it is affine in its arguments (checked), so built from its values at 0
+    and at the unit vectors instead of one call each."""
+    function = numeric.linearised_loop_function()
+    if tuple(map(str, LINEARISED_ARGS)) != ("v_r", "omega_r", *(g.name for g in GAINS)):
+        raise RuntimeError(f"the linearised loop's arguments are {LINEARISED_ARGS}, not "
+                           f"(v_r, omega_r, *gains)")
+    n_args = 2 + len(GAINS)
+    zero = np.asarray(function(*np.zeros(n_args)), dtype=float)
+    basis = np.array([function(*row) for row in np.eye(n_args)], dtype=float) - zero
+    probe = np.arange(1.0, n_args + 1)
+    if not np.allclose(function(*probe), zero + np.tensordot(probe, basis, 1), rtol=1e-14, atol=0):
+        raise RuntimeError("the linearised loop is no longer affine in (v_r, omega_r, gains)")
+    return (zero + np.tensordot(samples, basis[:2], 1)[None, :]
+            + np.tensordot(gains, basis[2:], 1)[:, None])
+
+
+def _too_coarse(controller, reference, t_out, h, name, n):
+    """(which runs' gains need a step below h (step_limit), None or what says so: the step, the
+    worst run's gains and its limit).  Such a run would come back plausible and wrong (issue 34,
+    failure 5) or diverge: simulate_batch flags it and gives it no numbers."""
+    limits, eigenvalues = step_limit(controller, reference, t_out, name)
+    worst = int(np.argmin(limits))
+    beyond = int(np.sum(h > limits))
+    mask = np.broadcast_to(h > limits, (n,)).copy()
+    if beyond:
+        gains = ", ".join(f"{g.name} = {float(np.ravel(controller[g.name])[worst % np.size(controller[g.name])]):g}"
+                          for g in GAINS)
+        fastest = eigenvalues[worst][np.argmax(np.abs(eigenvalues[worst]))]
+        return mask, (
+            f"step {h:g} s is too large for run {worst}'s gains ({gains}) with {name}"
+            f"{f' (and for {beyond - 1} other runs)' if beyond > 1 else ''}: its loop linearised "
+            f"at eps = 0 has a mode at {fastest:.4g} 1/s, which allows steps up to "
+            f"{limits[worst]:.4g} s ({STEP_FRACTION:g} of the method's stability limit "
+            f"{limits[worst] / STEP_FRACTION:.4g} s): its numbers are NaN (too_coarse); pass "
+            f"solver=FixedStep(step=...) at most that")
+    return mask, None
 
 
 #: Bytes a batch needs per run besides its recorded signals: the stages of the Runge-Kutta
@@ -496,8 +623,10 @@ def _right_hand_side(functions, args, plant_args, reference, limit, disturbance_
 class _Recorder:
     """The recorded signals on the output grid, and the peak torques over every stage start."""
 
-    def __init__(self, record, n, n_out):
-        self.data = {name: np.full((n, n_out + 1), np.nan) for name in record}
+    def __init__(self, record, n, n_out, allocate=True):
+        self.n_out = n_out   # allocate=False: the compiled kernel's arrays replace data
+        self.data = {name: np.full((n, n_out + 1), np.nan) if allocate else None
+                     for name in record}
         self.peak, self.peak_cmd = np.zeros(n), np.zeros(n)
 
     def keep(self, j, robot, ref, out, applied):
@@ -517,8 +646,9 @@ class _Recorder:
             else:
                 array[:, j] = out[STAGE[name]]
 
-    def finish(self, t_out, diverged, t_diverged):
-        """The recorded arrays, NaN after each diverged run's divergence, read-only."""
+    def finish(self, t_out, diverged, t_diverged, too_coarse):
+        """The recorded arrays, NaN after each diverged run's divergence and throughout a run too
+        coarse for its step, read-only."""
         if diverged.any():
             late = t_out[None, :] >= t_diverged[diverged][:, None]
             for array in self.data.values():
@@ -526,8 +656,50 @@ class _Recorder:
                 block[late] = np.nan
                 array[diverged] = block
         for array in self.data.values():
+            array[too_coarse] = np.nan
             array.flags.writeable = False
         return self.data
+
+
+def _kernel(engine, loop, torques):
+    """(the compiled kernel, None), or (None, why the NumPy path runs instead; None if asked)."""
+    if engine == "numpy":
+        return None, None
+    if torques.disturbance is not None:
+        return None, "a torque disturbance (a Python callable at every stage) runs on the NumPy path"
+    from . import kernel   # Numba is imported only for a compiled batch
+    return kernel.compiled(loop)
+
+
+def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid, limit,
+                        state_limit, recorder):
+    """_integrate's work, and the signals at t_final, by the compiled kernel (ddmr.kernel): the
+    reference's values at every stage's time computed first (checked, as on the NumPy path)."""
+    (n_steps, k, h, t_final), (A, b, c, _) = grid, tableau
+    n, m = robot.shape[1], ref.shape[1]
+    values = np.zeros((n_steps + 1, len(b), len(REFERENCE_VALUES)))
+    for i in range(n_steps):
+        t = i * h
+        for j in range(len(b)):
+            values[i, j] = check_reference(reference, t + c[j] * h)
+    values[n_steps, 0] = check_reference(reference, t_final)
+    stage, nu = (np.array([np.broadcast_to(np.asarray(a, dtype=float), (n,)) for a in args])
+                 for args in arguments_)
+    limits = np.full(n, np.inf) if limit is None else np.array(np.broadcast_to(limit, (n,)), float)
+    names = tuple(recorder.data)
+    codes = np.array([KERNEL_SIGNALS.index(name) for name in names], dtype=np.int64)
+    rec = np.empty((len(names), n, recorder.n_out + 1))   # the kernel writes every entry
+    final, peaks = np.empty((len(STATE_NAMES), n)), np.empty((2, n))
+    t_diverged = np.full(n, np.nan)
+    # copies, C-ordered and writeable, so that every batch calls the one compiled signature
+    robot0, ref0 = (np.array(np.broadcast_to(a, (len(a), n)), order="C") for a in (robot, ref))
+    from .kernel import run
+    run(kernel, n, robot0, ref0, stage, nu, values, np.array(h * A, order="C"), np.array(h * b),
+        h, k, limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
+    recorder.data = dict(zip(names, rec))
+    recorder.peak, recorder.peak_cmd = peaks
+    robot, ref = final[:len(ROBOT_STATE)], final[len(ROBOT_STATE):, :m]
+    return robot, ref, np.isnan(t_diverged), t_diverged
 
 
 def _integrate(rhs, robot, ref, tableau, n_steps, k, h, state_limit, recorder):
