@@ -45,6 +45,7 @@ tableaus          Runge-Kutta tableaus (DOP853, RK4), their sources, the one ste
 codegen           the loop's configurations and generated code, and its hash
 generated         the loop's generated functions, written by codegen (never edited)
 numeric           the one numeric layer: the model and the law as fast functions
+kernel            the compiled batch: the generated kernel compiled by Numba (optional)
 coulomb           the wheels' regularised Coulomb friction, implicit over a step
 simulation        one closed-loop run: simulate(), simulate_sampled(), evaluate()
 robot_file        the reader's robot file (TOML): robot, gains, reference, start
@@ -59,6 +60,7 @@ figures           Figs 3-9 and the comparison figures (imports matplotlib)
 animation         the robot to scale, moving: a byte-stable GIF (matplotlib)
 schematic         the robot from ddmr's geometry: the lost Fig. 1 (matplotlib)
 mjcf              the robot on a floor for MuJoCo, without MuJoCo
+study             many runs in chunks, each reduced to a study's numbers (Dask optional)
 contact_model     the robot in MuJoCo (imports mujoco; import it explicitly)
 verdicts          a robot's verdicts: stability hypotheses, torques, friction, settling
 report            a robot's report: its run, key numbers, figures and verdicts
