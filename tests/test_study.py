@@ -31,10 +31,10 @@ def test_the_main_scenarios_numbers_are_those_of_its_solve_ivp_run(main_scenario
     # method on solve_ivp's dense output: 1e-4 s apart
     assert kept["settle_time"][0] == pytest.approx(metrics.settle_time(sim), abs=2e-4)
     assert kept["friction_needed"][0] == pytest.approx(verdicts.friction_need(sim).largest,
-                                                       rel=1e-6)
+                                                       rel=1e-6, abs=0)
     assert kept["max_position_error"][0] == pytest.approx(
-        np.max(np.hypot(sim.x_e, sim.y_e)), rel=1e-6)
-    assert kept["max_heading_error"][0] == pytest.approx(np.max(np.abs(sim.phi_e)), rel=1e-6)
+        np.max(np.hypot(sim.x_e, sim.y_e)), rel=1e-6, abs=0)
+    assert kept["max_heading_error"][0] == pytest.approx(np.max(np.abs(sim.phi_e)), rel=1e-6, abs=0)
 
 
 def _inputs(n):
@@ -61,7 +61,7 @@ def test_each_runs_numbers_are_those_of_one_batch_of_all_the_runs():
                                     keep=Keep(metrics=("friction_needed",)),
                                     **{**options, "start": Start(pose=(options["start"].pose[0][i], 0.0, 0.0)),
                                        "torques": Torques(limit=float(options["torques"].limit[i]))})
-        assert kept["friction_needed"][i] == pytest.approx(alone["friction_needed"][0], rel=1e-12)
+        assert kept["friction_needed"][i] == pytest.approx(alone["friction_needed"][0], rel=1e-12, abs=0)
 
 
 @pytest.mark.slow
