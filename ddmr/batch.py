@@ -536,8 +536,8 @@ def _linearised_loops(samples, gains):
 
 def _too_coarse(controller, reference, t_out, h, name, n):
     """(which runs' gains need a step below h (step_limit), None or what says so: the step, the
-    worst run's gains and its limit).  Such a run would come back plausible and wrong (issue 34,
-    failure 5) or diverge: simulate_batch flags it and gives it no numbers."""
+    worst run's gains and its limit).  Such a run would come back plausible and wrong (gains of 250
+    at 0.02 s: x off by 0.078 m) or diverge: simulate_batch flags it and gives it no numbers."""
     limits, eigenvalues = step_limit(controller, reference, t_out, name)
     worst = int(np.argmin(limits))
     beyond = int(np.sum(h > limits))
