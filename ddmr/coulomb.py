@@ -10,7 +10,10 @@ its cone, MuJoCo's convex contact model pushes the surfaces apart, and the wheel
 """
 from __future__ import annotations
 
+import functools
+import importlib
 import math
+import types
 
 import numpy as np
 
@@ -35,63 +38,131 @@ def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10)
     Newton's method with a backtracking line search, in plain floats (4 unknowns, where NumPy's
     call overhead would cost more than the arithmetic).  Raises SimulationError if the residual
     does not fall below tol times the largest load within 50 iterations.
+
+    The solve runs compiled by Numba where it is installed (the MuJoCo runs call it at every
+    step), else as plain Python: the same source, the same floating-point operations in the same
+    order, so both give the same bits.
     """
-    B = np.asarray(B, dtype=float).tolist()
-    w0 = np.asarray(slip, dtype=float).tolist()
-    k = [float(loads[0]), float(loads[0]), float(loads[1]), float(loads[1])]
+    B, w0 = _float_array(B, (4, 4), "B"), _float_array(slip, (4,), "slip")
+    start, loads = _float_array(start, (4,), "start"), _float_array(loads, (2,), "loads")
+    k0, k2 = float(loads[0]), float(loads[1])
     v2 = float(speed) ** 2
-    limit = tol * max(1.0, k[0], k[2])
+    limit = tol * max(1.0, k0, k2)
+    compiled = _compiled()
+    if compiled is None:   # plain Python: lists of floats are its fastest
+        F, residual = _newton(w0.tolist(), B.tolist(), k0, k2, v2, limit, start.tolist())
+    else:
+        F, residual = compiled(w0, B, k0, k2, v2, limit, start)
+    if not residual <= limit:
+        raise SimulationError(f"the Coulomb friction of a step did not converge (residual "
+                              f"{residual:.3g} N)")
+    return list(F)
+
+
+def _float_array(value, shape, name):
+    """value as a C-ordered float array of the given shape, or ValueError naming it."""
+    array = np.ascontiguousarray(value, dtype=float)
+    if array.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {array.shape}")
+    return array
+
+
+def _newton(w0, B, k0, k2, v2, limit, start):
+    """(F, the largest residual |law - F|) after Newton's method from start; the residual is
+    above limit (or NaN) if 50 iterations did not converge.  Written for Numba's nopython mode as for
+    Python: lists of floats, inner functions, no builtins whose NaN rules differ (max, min, sum
+    are spelled out as Python's own: the first of equals kept, a NaN carried)."""
+    k = (k0, k0, k2, k2)
 
     def times_B(x):
-        return [row[0] * x[0] + row[1] * x[1] + row[2] * x[2] + row[3] * x[3] for row in B]
+        return [B[i][0] * x[0] + B[i][1] * x[1] + B[i][2] * x[2] + B[i][3] * x[3] for i in range(4)]
 
     def evaluate(F):
         BF = times_B(F)
         w = [w0[i] + BF[i] for i in range(4)]
         norm = (math.sqrt(w[0] * w[0] + w[1] * w[1] + v2), math.sqrt(w[2] * w[2] + w[3] * w[3] + v2))
         law = [-k[i] * w[i] / norm[i // 2] for i in range(4)]
-        merit = 0.5 * sum(F[i] * BF[i] for i in range(4)) + k[0] * norm[0] + k[2] * norm[1]
+        energy = 0.0
+        for i in range(4):
+            energy += F[i] * BF[i]
+        merit = 0.5 * energy + k[0] * norm[0] + k[2] * norm[1]
         return w, norm, law, merit
 
-    F = [float(v) for v in start]
+    def largest_residual(law, F):
+        largest = abs(law[0] - F[0])
+        for i in range(1, 4):
+            r = abs(law[i] - F[i])
+            if r > largest or r != r:   # a NaN is kept: it never converges
+                largest = r
+        return largest
+
+    F = [start[0], start[1], start[2], start[3]]
     w, norm, law, merit = evaluate(F)
     for _ in range(50):
         r = [law[i] - F[i] for i in range(4)]
-        if max(abs(v) for v in r) <= limit:
-            return F
+        largest = largest_residual(law, F)
+        if largest <= limit:
+            return F, largest
         # Newton: (I + H B) dF = r, H the Hessian of the loads' term in w (2 x 2 per wheel)
         system = []
         for j in (0, 1):
             a, b = 2 * j, 2 * j + 1
             c = k[a] / norm[j]
-            haa, hbb, hab = c * (1 - w[a] * w[a] / norm[j] ** 2), c * (1 - w[b] * w[b] / norm[j] ** 2), \
-                -c * w[a] * w[b] / norm[j] ** 2
-            for row, (h1, h2) in ((a, (haa, hab)), (b, (hab, hbb))):
-                system.append([(row == col) + h1 * B[a][col] + h2 * B[b][col] for col in range(4)])
+            n2 = norm[j] * norm[j]
+            haa, hbb, hab = c * (1 - w[a] * w[a] / n2), c * (1 - w[b] * w[b] / n2), -c * w[a] * w[b] / n2
+            for row in (a, b):
+                h1, h2 = (haa, hab) if row == a else (hab, hbb)
+                system.append([(1.0 if row == col else 0.0) + h1 * B[a][col] + h2 * B[b][col]
+                               for col in range(4)])
         step = _solve4(system, r)
-        slope = -sum(r[i] * v for i, v in enumerate(times_B(step)))  # d merit / dt at t = 0
+        Bstep = times_B(step)
+        slope = 0.0
+        for i in range(4):
+            slope += r[i] * Bstep[i]
+        slope = -slope  # d merit / dt at t = 0
+        descent = 0.0 if 0.0 < slope else slope
         t = 1.0
         while True:
             trial = [F[i] + t * step[i] for i in range(4)]
             w_t, norm_t, law_t, merit_t = evaluate(trial)
-            if merit_t <= merit + 1e-4 * t * min(slope, 0.0) + 1e-14 * abs(merit) or t < 1e-6:
+            if merit_t <= merit + 1e-4 * t * descent + 1e-14 * abs(merit) or t < 1e-6:
                 break
             t *= 0.5
         F, w, norm, law, merit = trial, w_t, norm_t, law_t, merit_t
-    raise SimulationError(f"the Coulomb friction of a step did not converge (residual "
-                          f"{max(abs(law[i] - F[i]) for i in range(4)):.3g} N)")
+    return F, largest_residual(law, F)
 
 
 def _solve4(a, b):
     """x with a x = b, a 4 x 4 (Gaussian elimination with partial pivoting, plain floats)."""
-    a = [row + [b[i]] for i, row in enumerate(a)]
+    a = [a[i] + [b[i]] for i in range(4)]
     for col in range(4):
-        pivot = max(range(col, 4), key=lambda i: abs(a[i][col]))
+        pivot = col  # the first row of the largest |a[i][col]|
+        for i in range(col + 1, 4):
+            if abs(a[i][col]) > abs(a[pivot][col]):
+                pivot = i
         a[col], a[pivot] = a[pivot], a[col]
         for i in range(col + 1, 4):
             factor = a[i][col] / a[col][col]
             a[i] = [a[i][j] - factor * a[col][j] for j in range(5)]
     x = [0.0] * 4
     for i in (3, 2, 1, 0):
-        x[i] = (a[i][4] - sum(a[i][j] * x[j] for j in range(i + 1, 4))) / a[i][i]
+        known = 0.0
+        for j in range(i + 1, 4):
+            known += a[i][j] * x[j]
+        x[i] = (a[i][4] - known) / a[i][i]
     return x
+
+
+@functools.lru_cache(maxsize=None)
+def _compiled():
+    """_newton compiled by Numba (its callee _solve4 compiled first, as its global), or None
+    where Numba is not installed.  Cached by Numba's own cache, as ddmr.kernel's kernels."""
+    try:
+        numba = importlib.import_module("numba")
+    except ImportError:
+        return None
+    from .kernel import _jit
+
+    namespace = {"__name__": __name__, "math": math}
+    namespace["_solve4"] = _jit(numba, types.FunctionType(_solve4.__code__, namespace, "_solve4"))
+    return _jit(numba, types.FunctionType(_newton.__code__, namespace, "_newton"))
