@@ -303,7 +303,11 @@ class NumericModel:
     point: str
     nu_dot: object
     torques: object
-    kinetic_energy: object
+
+    def kinetic_energy(self, v_, omega_):
+        """T of (8); generated on first use: nu_dot and torques come from ddmr/generated.py, and
+        a symbolic build of the model for T alone would cost every user of them a second."""
+        return _kinetic_energy(self.params, self.backend, self.point)(v_, omega_)
 
     def multipliers(self, phi_, v_, omega_, tau_R_, tau_L_):
         """(l1, l2, l3); generated on first use, since solving for lambda takes seconds
@@ -356,9 +360,12 @@ def _numeric_model(params, backend, point):
     return NumericModel(
         params=params, backend=backend, point=point,
         nu_dot=lambda v_, omega_, tau_R_, tau_L_: functions.nu_dot(v_, omega_, tau_R_, tau_L_, *nu),
-        torques=lambda v_, omega_, u1_, u2_: functions.torques(u1_, u2_, v_, omega_, *tau),
-        kinetic_energy=function_of((v, omega), dyn.reduced_model(point).energy, params,
-                                   backend, cse=True))
+        torques=lambda v_, omega_, u1_, u2_: functions.torques(u1_, u2_, v_, omega_, *tau))
+
+
+@functools.lru_cache(maxsize=None)
+def _kinetic_energy(params, backend, point):
+    return function_of((v, omega), dyn.reduced_model(point).energy, params, backend, cse=True)
 
 
 @functools.lru_cache(maxsize=None)
