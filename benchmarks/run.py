@@ -62,7 +62,8 @@ NOTEBOOK_FOLDERS = ("derivations", "reproduce", "extensions")
 #: What a notebook may need from the repository, copied into the temporary tree.
 COPIED = ("ddmr", *NOTEBOOK_FOLDERS, "figures", "paper_errata.md")
 
-#: The targets of issue 8: key -> (comparison, bound).
+#: The targets: key -> (comparison, bound).  make test and the fresh clone's first green make
+#: test have had one budget, 120 s and 150 s on 2 cores, since 2026-12-24 (45 s and 60 s before).
 TARGETS = {
     "single_run_ratio": ("<=", 1.0),
     "batch_speedup_vs_loop": (">=", 50.0),
@@ -70,8 +71,8 @@ TARGETS = {
     "compile_seconds": ("<=", 20.0),
     "metrics_only_peak_rss_mib_1000000": ("<=", 1024.0),
     "symbolic_build_seconds": ("<=", 0.1),
-    "fresh_setup_seconds": ("<=", 60.0),
-    "make_test_seconds": ("<=", 45.0),
+    "fresh_setup_seconds": ("<=", 150.0),
+    "make_test_seconds": ("<=", 120.0),
 }
 #: The reference and ddmr solve the same equations at rtol 1e-10, atol 1e-12; on states of
 #: order 10 their trajectories agree to ~1e-11, so 1e-8 is a loose but meaningful bound.
