@@ -216,6 +216,18 @@ def _reference_expressions():
     return tuple(rates.xreplace(dict(zip((phi, v, omega), _REF_ARGS))))
 
 
+#: The arguments of the Lagrange multipliers (role "multipliers"): the heading, the velocities,
+#: the torques, the robot's parameters.
+_MULTIPLIER_ARGS = (_SYMBOL["phi"], *_NU_ARGS, *PARAMETERS)
+
+
+@functools.lru_cache(maxsize=None)
+def _multiplier_expressions(point):
+    """[lambda_1, lambda_2, lambda_3] of ddmr.dynamics.multipliers(point) in _MULTIPLIER_ARGS."""
+    plain = dict(zip((phi, v, omega, tau_R, tau_L), (_SYMBOL["phi"], *_NU_ARGS)))
+    return tuple(sp.sympify(e).xreplace(plain) for e in dyn.multipliers(point))
+
+
 def _finite_difference_expressions(law):
     """(u1, u2) of ddmr.control.finite_difference_law in the plain symbols _FD_ARGS and the gains."""
     source = (ctl.x_e, ctl.y_e, ctl.phi_e, ctl.XE_DOT, ctl.YE_DOT, ctl.PHIE_DOT, v, omega, ctl.v_r,
@@ -299,10 +311,13 @@ ROLES = {
     "torque_coefficients": ((), True, ("math", "numpy")),
     "dynamics_coefficients": ((), True, ("math", "numpy")),
     "linearised_loop": ((), False, ("numpy",)),
+    "multipliers": (("plant_point",), True, ("math", "numpy")),
     "kernel": (("law", "error_pose", "plant_point"), False, ("numba",)),
 }
-#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop and the kernel.
-LOOP_ROLES = tuple(role for role in ROLES if role not in ("linearised_loop", "kernel"))
+#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop, the multipliers
+#: (NumericModel.multipliers; a symbolic solve of seconds where they are built in memory) and the
+#: kernel.
+LOOP_ROLES = tuple(role for role in ROLES if role not in ("linearised_loop", "multipliers", "kernel"))
 
 
 def _has(role, config, backend):
@@ -332,6 +347,8 @@ def function_source(role, config, backend):
         return _kernel_source(config)
     if role == "linearised_loop":
         args, exprs = _linearised_loop()
+    elif role == "multipliers":
+        args, exprs = _MULTIPLIER_ARGS, _multiplier_expressions(config.plant_point)
     else:
         args, exprs = _definitions(config, backend)[role]
         exprs = tuple(exprs)

@@ -17,9 +17,11 @@ __all__ = [
     'reference_rates_math',
     'torque_coefficients_math',
     'dynamics_coefficients_math',
+    'multipliers_C_math',
     'stage_corrected_corrected_A_math',
     'field_corrected_corrected_A_math',
     'rates_A_math',
+    'multipliers_A_math',
     'stage_corrected_printed_C_math',
     'field_corrected_printed_C_math',
     'stage_corrected_printed_A_math',
@@ -43,8 +45,10 @@ __all__ = [
     'torque_coefficients_numpy',
     'dynamics_coefficients_numpy',
     'linearised_loop_numpy',
+    'multipliers_C_numpy',
     'stage_corrected_corrected_A_numpy',
     'rates_A_numpy',
+    'multipliers_A_numpy',
     'stage_corrected_printed_C_numpy',
     'stage_corrected_printed_A_numpy',
     'stage_printed_corrected_C_numpy',
@@ -66,7 +70,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = 'f3bc5493bb835fa6f57a97093d6ef62f'
+SOURCE_HASH = '14616d695e9a3ff819f4235fc26f25a0'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -174,6 +178,74 @@ def dynamics_coefficients_math(m_a, m_w, I_a, I_m, I_w, L, d, R):
     return (x5*x6, R*x5, -x6*x8, x9, -x9,)
 
 
+def multipliers_C_math(phi, v, omega, tau_R, tau_L, m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = R**2
+    x1 = I_a*x0
+    x2 = 2*x0
+    x3 = L**2
+    x4 = 2*I_w
+    x5 = x3*x4
+    x6 = d**2
+    x7 = m_a*x0
+    x8 = x6*x7
+    x9 = m_w*x2
+    x10 = 1/(I_m*x2 + x1 + x3*x9 + x5 + x8)
+    x11 = R*tau_R
+    x12 = d*m_a
+    x13 = L*x12
+    x14 = R*tau_L
+    x15 = omega*v
+    x16 = m_a*x1
+    x17 = 2*m_w
+    x18 = x15*x17
+    x19 = 2*I_m
+    x20 = x15*x7
+    x21 = I_m*m_w
+    x22 = 4*x15
+    x23 = x0*x22
+    x24 = m_w*x3
+    x25 = m_w**2*x3
+    x26 = I_a*tau_R
+    x27 = I_w*R
+    x28 = x26*x27
+    x29 = R**3
+    x30 = m_a*x29
+    x31 = tau_R*x29
+    x32 = m_a**2
+    x33 = x32*x6
+    x34 = I_a*tau_L
+    x35 = x27*x34
+    x36 = I_m*x4
+    x37 = x14*x36
+    x38 = x17*x29
+    x39 = x11*x36
+    x40 = tau_R*x30
+    x41 = 4*x31
+    x42 = m_a*x27
+    x43 = tau_R*x42
+    x44 = x43*x6
+    x45 = tau_L*x6
+    x46 = x42*x45
+    x47 = x17*x40
+    x48 = 4*x27
+    x49 = 2*I_w**2
+    x50 = x13*x15*x49
+    x51 = x0*x32
+    x52 = L*d
+    x53 = I_w*x15*x51*x52
+    x54 = m_w*x20*x4*x52
+    x55 = tau_L*x3
+    x56 = omega**2
+    x57 = I_w*x56
+    x58 = d*x56*x7
+    x59 = -d**3*x51*x57 - d*x16*x57 - m_w*x5*x58 - x12*x3*x49*x56 + x3*x43 - x36*x58 + x42*x55
+    x60 = x10/(x4 + x7 + x9)
+    x61 = tau_L*x29
+    x62 = 4*x61
+    x63 = x17*x30
+    return (x10*(I_w*x22*x24 + m_a*x15*x5 + x1*x18 + x11*x13 - x13*x14 + x15*x16 + x18*x3*x7 + x18*x8 + x19*x20 + x21*x23 + x23*x25), x60*(tau_R*x24*x48 + x19*x40 + x21*x41 + x25*x41 + x26*x30 + x26*x38 + x28 + x3*x47 + x31*x33 - x35 - x37 + x39 + x44 - x46 + x47*x6 + x50 + x53 + x54 + x59), x60*(m_w*x48*x55 + tau_L*x19*x30 + x21*x62 + x25*x62 - x28 + x30*x34 + x33*x61 + x34*x38 + x35 + x37 - x39 - x44 + x45*x63 + x46 - x50 - x53 - x54 + x55*x63 + x59),)
+
+
 def stage_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -231,6 +303,74 @@ def rates_A_math(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plan
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
+
+
+def multipliers_A_math(phi, v, omega, tau_R, tau_L, m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = R**2
+    x1 = I_a*x0
+    x2 = 2*x0
+    x3 = L**2
+    x4 = 2*I_w
+    x5 = x3*x4
+    x6 = d**2
+    x7 = m_a*x0
+    x8 = x6*x7
+    x9 = m_w*x2
+    x10 = 1/(I_m*x2 + x1 + x3*x9 + x5 + x8)
+    x11 = R*tau_R
+    x12 = d*m_a
+    x13 = L*x12
+    x14 = R*tau_L
+    x15 = omega*v
+    x16 = m_a*x1
+    x17 = 2*m_w
+    x18 = x15*x17
+    x19 = 2*I_m
+    x20 = x15*x7
+    x21 = I_m*m_w
+    x22 = 4*x15
+    x23 = x0*x22
+    x24 = m_w*x3
+    x25 = m_w**2*x3
+    x26 = I_a*tau_R
+    x27 = I_w*R
+    x28 = x26*x27
+    x29 = R**3
+    x30 = m_a*x29
+    x31 = tau_R*x29
+    x32 = m_a**2
+    x33 = x32*x6
+    x34 = I_a*tau_L
+    x35 = x27*x34
+    x36 = I_m*x4
+    x37 = x14*x36
+    x38 = x17*x29
+    x39 = x11*x36
+    x40 = tau_R*x30
+    x41 = 4*x31
+    x42 = m_a*x27
+    x43 = tau_R*x42
+    x44 = x43*x6
+    x45 = tau_L*x6
+    x46 = x42*x45
+    x47 = x17*x40
+    x48 = 4*x27
+    x49 = 2*I_w**2
+    x50 = x13*x15*x49
+    x51 = x0*x32
+    x52 = L*d
+    x53 = I_w*x15*x51*x52
+    x54 = m_w*x20*x4*x52
+    x55 = tau_L*x3
+    x56 = omega**2
+    x57 = I_w*x56
+    x58 = d*x56*x7
+    x59 = -d**3*x51*x57 - d*x16*x57 - m_w*x5*x58 - x12*x3*x49*x56 + x3*x43 - x36*x58 + x42*x55
+    x60 = x10/(x4 + x7 + x9)
+    x61 = tau_L*x29
+    x62 = 4*x61
+    x63 = x17*x30
+    return (x10*(I_w*x22*x24 + m_a*x15*x5 + x1*x18 + x11*x13 - x13*x14 + x15*x16 + x18*x3*x7 + x18*x8 + x19*x20 + x21*x23 + x23*x25), x60*(tau_R*x24*x48 + x19*x40 + x21*x41 + x25*x41 + x26*x30 + x26*x38 + x28 + x3*x47 + x31*x33 - x35 - x37 + x39 + x44 - x46 + x47*x6 + x50 + x53 + x54 + x59), x60*(m_w*x48*x55 + tau_L*x19*x30 + x21*x62 + x25*x62 - x28 + x30*x34 + x33*x61 + x34*x38 + x35 + x37 - x39 - x44 + x45*x63 + x46 - x50 - x53 - x54 + x55*x63 + x59),)
 
 
 def stage_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
@@ -696,6 +836,74 @@ def linearised_loop_numpy(v_r, omega_r, k1, k2, k3, k4):
     return numpy.array([[-k1, omega_r, 0, 1, 0], [-omega_r, 0, v_r, 0, 0], [0, -v_r, -k2, 0, 1], [-1, 0, 0, -k3, 0], [0, 0, -1, 0, -k4]])
 
 
+def multipliers_C_numpy(phi, v, omega, tau_R, tau_L, m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = R**2
+    x1 = I_a*x0
+    x2 = 2*x0
+    x3 = L**2
+    x4 = 2*I_w
+    x5 = x3*x4
+    x6 = d**2
+    x7 = m_a*x0
+    x8 = x6*x7
+    x9 = m_w*x2
+    x10 = (I_m*x2 + x1 + x3*x9 + x5 + x8)**(-1.0)
+    x11 = R*tau_R
+    x12 = d*m_a
+    x13 = L*x12
+    x14 = R*tau_L
+    x15 = omega*v
+    x16 = m_a*x1
+    x17 = 2*m_w
+    x18 = x15*x17
+    x19 = 2*I_m
+    x20 = x15*x7
+    x21 = I_m*m_w
+    x22 = 4*x15
+    x23 = x0*x22
+    x24 = m_w*x3
+    x25 = m_w**2*x3
+    x26 = I_a*tau_R
+    x27 = I_w*R
+    x28 = x26*x27
+    x29 = R**3
+    x30 = m_a*x29
+    x31 = tau_R*x29
+    x32 = m_a**2
+    x33 = x32*x6
+    x34 = I_a*tau_L
+    x35 = x27*x34
+    x36 = I_m*x4
+    x37 = x14*x36
+    x38 = x17*x29
+    x39 = x11*x36
+    x40 = tau_R*x30
+    x41 = 4*x31
+    x42 = m_a*x27
+    x43 = tau_R*x42
+    x44 = x43*x6
+    x45 = tau_L*x6
+    x46 = x42*x45
+    x47 = x17*x40
+    x48 = 4*x27
+    x49 = 2*I_w**2
+    x50 = x13*x15*x49
+    x51 = x0*x32
+    x52 = L*d
+    x53 = I_w*x15*x51*x52
+    x54 = m_w*x20*x4*x52
+    x55 = tau_L*x3
+    x56 = omega**2
+    x57 = I_w*x56
+    x58 = d*x56*x7
+    x59 = -d**3*x51*x57 - d*x16*x57 - m_w*x5*x58 - x12*x3*x49*x56 + x3*x43 - x36*x58 + x42*x55
+    x60 = x10/(x4 + x7 + x9)
+    x61 = tau_L*x29
+    x62 = 4*x61
+    x63 = x17*x30
+    return (x10*(I_w*x22*x24 + m_a*x15*x5 + x1*x18 + x11*x13 - x13*x14 + x15*x16 + x18*x3*x7 + x18*x8 + x19*x20 + x21*x23 + x23*x25), x60*(tau_R*x24*x48 + x19*x40 + x21*x41 + x25*x41 + x26*x30 + x26*x38 + x28 + x3*x47 + x31*x33 - x35 - x37 + x39 + x44 - x46 + x47*x6 + x50 + x53 + x54 + x59), x60*(m_w*x48*x55 + tau_L*x19*x30 + x21*x62 + x25*x62 - x28 + x30*x34 + x33*x61 + x34*x38 + x35 + x37 - x39 - x44 + x45*x63 + x46 - x50 - x53 - x54 + x55*x63 + x59),)
+
+
 def stage_corrected_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = numpy.cos(phi)
     x1 = numpy.sin(phi)
@@ -728,6 +936,74 @@ def rates_A_numpy(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, pla
     x3 = plant_R**(-1.0)
     x4 = omega*plant_L*x3
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
+
+
+def multipliers_A_numpy(phi, v, omega, tau_R, tau_L, m_a, m_w, I_a, I_m, I_w, L, d, R):
+    x0 = R**2
+    x1 = I_a*x0
+    x2 = 2*x0
+    x3 = L**2
+    x4 = 2*I_w
+    x5 = x3*x4
+    x6 = d**2
+    x7 = m_a*x0
+    x8 = x6*x7
+    x9 = m_w*x2
+    x10 = (I_m*x2 + x1 + x3*x9 + x5 + x8)**(-1.0)
+    x11 = R*tau_R
+    x12 = d*m_a
+    x13 = L*x12
+    x14 = R*tau_L
+    x15 = omega*v
+    x16 = m_a*x1
+    x17 = 2*m_w
+    x18 = x15*x17
+    x19 = 2*I_m
+    x20 = x15*x7
+    x21 = I_m*m_w
+    x22 = 4*x15
+    x23 = x0*x22
+    x24 = m_w*x3
+    x25 = m_w**2*x3
+    x26 = I_a*tau_R
+    x27 = I_w*R
+    x28 = x26*x27
+    x29 = R**3
+    x30 = m_a*x29
+    x31 = tau_R*x29
+    x32 = m_a**2
+    x33 = x32*x6
+    x34 = I_a*tau_L
+    x35 = x27*x34
+    x36 = I_m*x4
+    x37 = x14*x36
+    x38 = x17*x29
+    x39 = x11*x36
+    x40 = tau_R*x30
+    x41 = 4*x31
+    x42 = m_a*x27
+    x43 = tau_R*x42
+    x44 = x43*x6
+    x45 = tau_L*x6
+    x46 = x42*x45
+    x47 = x17*x40
+    x48 = 4*x27
+    x49 = 2*I_w**2
+    x50 = x13*x15*x49
+    x51 = x0*x32
+    x52 = L*d
+    x53 = I_w*x15*x51*x52
+    x54 = m_w*x20*x4*x52
+    x55 = tau_L*x3
+    x56 = omega**2
+    x57 = I_w*x56
+    x58 = d*x56*x7
+    x59 = -d**3*x51*x57 - d*x16*x57 - m_w*x5*x58 - x12*x3*x49*x56 + x3*x43 - x36*x58 + x42*x55
+    x60 = x10/(x4 + x7 + x9)
+    x61 = tau_L*x29
+    x62 = 4*x61
+    x63 = x17*x30
+    return (x10*(I_w*x22*x24 + m_a*x15*x5 + x1*x18 + x11*x13 - x13*x14 + x15*x16 + x18*x3*x7 + x18*x8 + x19*x20 + x21*x23 + x23*x25), x60*(tau_R*x24*x48 + x19*x40 + x21*x41 + x25*x41 + x26*x30 + x26*x38 + x28 + x3*x47 + x31*x33 - x35 - x37 + x39 + x44 - x46 + x47*x6 + x50 + x53 + x54 + x59), x60*(m_w*x48*x55 + tau_L*x19*x30 + x21*x62 + x25*x62 - x28 + x30*x34 + x33*x61 + x34*x38 + x35 + x37 - x39 - x44 + x45*x63 + x46 - x50 - x53 - x54 + x55*x63 + x59),)
 
 
 def stage_corrected_printed_C_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):

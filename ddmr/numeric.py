@@ -310,8 +310,8 @@ class NumericModel:
         return _kinetic_energy(self.params, self.backend, self.point)(v_, omega_)
 
     def multipliers(self, phi_, v_, omega_, tau_R_, tau_L_):
-        """(l1, l2, l3); generated on first use, since solving for lambda takes seconds
-        that a simulation, which never needs the multipliers, should not pay."""
+        """(l1, l2, l3), from ddmr/generated.py (built in memory on first use where ddmr's
+        sources changed: solving for lambda takes seconds that a simulation should not pay)."""
         return _multipliers(self.params, self.backend, self.point)(phi_, v_, omega_, tau_R_, tau_L_)
 
 
@@ -370,8 +370,11 @@ def _kinetic_energy(params, backend, point):
 
 @functools.lru_cache(maxsize=None)
 def _multipliers(params, backend, point):
-    return function_of((phi, v, omega, tau_R, tau_L), dyn.multipliers(point), params, backend,
-                       cse=True)
+    multipliers = codegen.functions(LoopConfig(plant_point=point), backend,
+                                    roles=("multipliers",))["multipliers"]
+    values = parameter_values(params)
+    return lambda phi_, v_, omega_, tau_R_, tau_L_: multipliers(phi_, v_, omega_, tau_R_, tau_L_,
+                                                                *values)
 
 
 def function_of(args, expr, params=None, backend="numpy", cse=False):

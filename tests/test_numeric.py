@@ -40,7 +40,7 @@ def test_the_committed_module_holds_every_configuration_and_nothing_else():
     for config in codegen.configurations():
         for backend in ("math", "numpy"):
             roles = ["stage", "rates", "torques", "nu_dot", "reference_rates", "torque_coefficients",
-                     "dynamics_coefficients"]
+                     "dynamics_coefficients", "multipliers"]
             if backend == "math" and config.law != "point_A":   # the scalar loop of the laws (27)
                 roles += ["field", "fd_law"]
             expected |= {codegen.function_name(role, config, backend) for role in roles}
@@ -78,3 +78,23 @@ def test_function_of_names_what_is_neither_an_argument_nor_a_parameter():
     assert numeric.function_of(control.ERROR_STATE[:3], V1)(0.0, 2.0, math.pi) == 4.0
     assert numeric.function_of([], 3 * GAINS[0], TABLE_I)() == 3 * TABLE_I.k1
     assert numeric.function_of([], GAINS[0], TABLE_I)() == TABLE_I.k1   # a parameter alone
+
+
+@pytest.mark.slow   # the multipliers solved from the symbolic model: about 2 s
+@pytest.mark.parametrize("point", ["A", "C"])
+def test_the_generated_multipliers_are_the_symbolic_ones(point):
+    """NumericModel.multipliers (from ddmr/generated.py, the parameters as arguments) against
+    ddmr.dynamics.multipliers with the robot substituted first (numeric.function_of), on both
+    backends and at random states."""
+    from ddmr import TABLE_I, dynamics
+    from ddmr.symbols import omega, phi, tau_L, tau_R, v
+
+    rng = np.random.default_rng(5)
+    state = rng.uniform(-3, 3, size=(5, 50))
+    symbolic = numeric.function_of((phi, v, omega, tau_R, tau_L), dynamics.multipliers(point),
+                                   TABLE_I)
+    for backend in ("math", "numpy"):
+        model = numeric.numeric_model(TABLE_I, backend=backend, point=point)
+        for i in range(state.shape[1]):
+            got, want = model.multipliers(*state[:, i]), symbolic(*state[:, i])
+            assert np.allclose(got, want, rtol=1e-12, atol=1e-12), (backend, i, got, want)
