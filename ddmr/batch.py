@@ -694,12 +694,25 @@ def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid
     # copies, C-ordered and writeable, so that every batch calls the one compiled signature
     robot0, ref0 = (np.array(np.broadcast_to(a, (len(a), n)), order="C") for a in (robot, ref))
     from .kernel import run
-    run(kernel, n, robot0, ref0, stage, nu, values, np.array(h * A, order="C"), np.array(h * b),
-        h, k, limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
+    run(kernel, n, robot0, ref0, stage, nu, values, np.array(h * A, order="C"), _nonzero(A, b),
+        np.array(h * b), h, k, limits, float(state_limit), m == n, codes, rec, final, peaks, t_diverged)
     recorder.data = dict(zip(names, rec))
     recorder.peak, recorder.peak_cmd = peaks
     robot, ref = final[:len(ROBOT_STATE)], final[len(ROBOT_STATE):, :m]
     return robot, ref, np.isnan(t_diverged), t_diverged
+
+
+def _nonzero(A, b):
+    """The tableau's nonzero coefficients for the kernel, row j < len(b) of A and then b (row
+    len(b)): (how many, their columns in increasing order, then zeros).  Skipping a zero adds
+    nothing: a sum that starts at +0.0 never holds -0.0, so the finite sums are the same bits."""
+    rows = [*A, b]
+    table = np.zeros((len(rows), len(b) + 1), dtype=np.int64)
+    for j, row in enumerate(rows):
+        columns = np.flatnonzero(row)
+        table[j, 0] = len(columns)
+        table[j, 1:1 + len(columns)] = columns
+    return table
 
 
 def _integrate(rhs, robot, ref, tableau, n_steps, k, h, state_limit, recorder):

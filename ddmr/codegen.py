@@ -356,8 +356,8 @@ def function_source(role, config, backend):
 #: reference's values at every stage's time (the last row: t_final); `limit` is inf where there
 #: is none; `codes` are the recorded signals' positions in KERNEL_SIGNALS.
 _KERNEL = """
-def {name}(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -367,6 +367,7 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit,
         s = numpy.empty({n_state})
         z = numpy.empty({n_state})
         new = numpy.empty({n_state})
+        acc = numpy.empty({n_state})
         K = numpy.empty((n_stages, {n_state}))
         sig = numpy.empty({n_signals})
         for r in range({n_robot}):
@@ -383,10 +384,14 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit,
                         z[r] = s[r]
                 else:
                     for r in range({n_state}):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range({n_state}):
+                            acc[r] += a * K[l, r]
+                    for r in range({n_state}):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 ({outputs}) = {stage}({state_args}, v_r, omega_r, values[step, j, 2],
@@ -410,10 +415,14 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit,
             if step == n_steps:
                 break
             for r in range({n_state}):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range({n_state}):
+                    acc[r] += a * K[l, r]
+            for r in range({n_state}):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range({n_state} if check_ref else {n_robot}):

@@ -66,7 +66,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = 'f3bc5493bb835fa6f57a97093d6ef62f'
+SOURCE_HASH = '9f92550f47a7a63add7258eb639b176f'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -962,8 +962,8 @@ def stage_point_A_corrected_A_numpy(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, o
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
 
 
-def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -973,6 +973,7 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -989,10 +990,14 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1045,10 +1050,14 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1068,8 +1077,8 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1079,6 +1088,7 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1095,10 +1105,14 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1151,10 +1165,14 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1174,8 +1192,8 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, h
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1185,6 +1203,7 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1201,10 +1220,14 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1257,10 +1280,14 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1280,8 +1307,8 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         peaks[1, i] = peak_cmd
 
 
-def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1291,6 +1318,7 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1307,10 +1335,14 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1363,10 +1395,14 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1386,8 +1422,8 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1397,6 +1433,7 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1413,10 +1450,14 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1469,10 +1510,14 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1492,8 +1537,8 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1503,6 +1548,7 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1519,10 +1565,14 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1575,10 +1625,14 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1598,8 +1652,8 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1609,6 +1663,7 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1625,10 +1680,14 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1681,10 +1740,14 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1704,8 +1767,8 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
         peaks[1, i] = peak_cmd
 
 
-def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1715,6 +1778,7 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1731,10 +1795,14 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1787,10 +1855,14 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1810,8 +1882,8 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h
         peaks[1, i] = peak_cmd
 
 
-def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1821,6 +1893,7 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1837,10 +1910,14 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1893,10 +1970,14 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
@@ -1916,8 +1997,8 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         peaks[1, i] = peak_cmd
 
 
-def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb, h, k, limit, state_limit, check_ref,
-        codes, rec, final, peaks, t_diverged):
+def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
+        check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
     for i in range(lo, hi):
@@ -1927,6 +2008,7 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
         s = numpy.empty(10)
         z = numpy.empty(10)
         new = numpy.empty(10)
+        acc = numpy.empty(10)
         K = numpy.empty((n_stages, 10))
         sig = numpy.empty(21)
         for r in range(7):
@@ -1943,10 +2025,14 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
                         z[r] = s[r]
                 else:
                     for r in range(10):
-                        acc = 0.0
-                        for l in range(j):
-                            acc += hA[j, l] * K[l, r]
-                        z[r] = s[r] + acc
+                        acc[r] = 0.0
+                    for c in range(nonzero[j, 0]):
+                        l = nonzero[j, 1 + c]
+                        a = hA[j, l]
+                        for r in range(10):
+                            acc[r] += a * K[l, r]
+                    for r in range(10):
+                        z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
@@ -1999,10 +2085,14 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, hb,
             if step == n_steps:
                 break
             for r in range(10):
-                acc = 0.0
-                for l in range(n_stages):
-                    acc += hb[l] * K[l, r]
-                new[r] = s[r] + acc
+                acc[r] = 0.0
+            for c in range(nonzero[n_stages, 0]):
+                l = nonzero[n_stages, 1 + c]
+                a = hb[l]
+                for r in range(10):
+                    acc[r] += a * K[l, r]
+            for r in range(10):
+                new[r] = s[r] + acc[r]
             if alive:
                 ok = True
                 for r in range(10 if check_ref else 7):
