@@ -42,7 +42,8 @@ from . import kinematics as kin
 from . import point_a_control as pac
 from .checks import choice
 from .files import atomic_path
-from .layout import (ARGUMENTS, LAW_OUTPUTS, POSE, RATE_OUTPUTS, REFERENCE_POSE, STAGE_OUTPUTS,
+from .layout import (ARGUMENTS, LAW_OUTPUTS, POSE, RATE_OUTPUTS, REFERENCE_POSE, ROBOT_STATE,
+                     STAGE_OUTPUTS,
                      STATE_NAMES, TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES)
 from .symbols import GAINS, PARAMETERS, omega, phi, tau_L, tau_R, u1, u2, v, x, y
 
@@ -136,6 +137,9 @@ _TAU = dict(zip(("tau_R", "tau_L"), sp.symbols("tau_R tau_L")))
 _NU_ARGS = (_SYMBOL["v"], _SYMBOL["omega"], _TAU["tau_R"], _TAU["tau_L"])
 _REF_ARGS = tuple(_SYMBOL[name] for name in ("phi_r", "v_r", "omega_r"))
 _RATE_ARGS = tuple(_SYMBOL[name] for name in ("phi", "v", "omega"))
+#: cos and sin of the reference's heading, which the kernel's stage (role "kernel_stage") takes
+#: after phi_r: the kernel tabulates them with the reference pose, once for many runs.
+_HEADING_R = sp.symbols("cos_phi_r sin_phi_r")
 _U = (u1, u2)
 _FD_ARGS = sp.symbols("x_e y_e phi_e xdot_e ydot_e phidot_e v omega v_r omega_r v_r_dot omega_r_dot")
 #: The plant's own parameters (they may differ from the controller's in ddmr.batch).
@@ -299,10 +303,12 @@ ROLES = {
     "torque_coefficients": ((), True, ("math", "numpy")),
     "dynamics_coefficients": ((), True, ("math", "numpy")),
     "linearised_loop": ((), False, ("numpy",)),
+    "kernel_stage": (("law", "error_pose", "plant_point"), True, ("math",)),
     "kernel": (("law", "error_pose", "plant_point"), False, ("numba",)),
 }
-#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop and the kernel.
-LOOP_ROLES = tuple(role for role in ROLES if role not in ("linearised_loop", "kernel"))
+#: The roles of LoopFunctions (ddmr.numeric): all but the linearised loop and the kernel's own.
+LOOP_ROLES = tuple(role for role in ROLES if role not in ("linearised_loop", "kernel_stage",
+                                                          "kernel"))
 
 
 def _has(role, config, backend):
@@ -330,6 +336,8 @@ def function_source(role, config, backend):
         return None
     if role == "kernel":
         return _kernel_source(config)
+    if role == "kernel_stage":
+        return _kernel_stage_source(config)
     if role == "linearised_loop":
         args, exprs = _linearised_loop()
     else:
@@ -348,49 +356,101 @@ def function_source(role, config, backend):
 #: The compiled batch's kernel (role "kernel"): every run of a batch integrated by the explicit
 #: Runge-Kutta method of ddmr.batch, runs lo..hi-1 one after another (ddmr.kernel gives each core
 #: its share of the runs, in threads: the kernel holds no GIL and writes only its runs), each stage
-#: evaluated by the "math" backend's stage, nu_dot and reference_rates of its configuration.  It
-#: does what ddmr.batch's NumPy path does, in the same order: the signals recorded at the first
-#: stage of every k-th step, the peak torques at the first stage of every step and at t_final, a
-#: run whose robot state leaves the state limit (or is NaN) frozen at its last good state while
-#: its reference pose goes on (checked against the limit too if check_ref).  `values` holds the
-#: reference's values at every stage's time (the last row: t_final); `limit` is inf where there
-#: is none; `codes` are the recorded signals' positions in KERNEL_SIGNALS.
+#: evaluated by the "math" backend's kernel_stage, nu_dot and reference_rates of its
+#: configuration.  It does what ddmr.batch's NumPy path does, in the same order: the signals
+#: recorded at the first stage of every k-th step, the peak torques at the first stage of every
+#: step and at t_final, a run whose robot state leaves the state limit (or is NaN) frozen at its
+#: last good state while its reference pose goes on (checked against the limit too if check_ref).
+#: The reference pose never reads the robot's state, so it is integrated apart, by the same sums
+#: in the same order (the same bits), into a table of (x_r, y_r, phi_r, cos phi_r, sin phi_r) at
+#: every stage's time, once per thread for the runs that share a reference start and again only
+#: where a run's start differs from the table's; the runs integrate the 7 robot states.  `values`
+#: holds the reference's values at every stage's time (the last row: t_final); `nonzero` the
+#: tableau's nonzero coefficients (ddmr.batch._nonzero); `limit` is inf where there is none;
+#: `codes` are the recorded signals' positions in KERNEL_SIGNALS.
 _KERNEL = """
 def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, {n_ref} + 2))
+    start = numpy.empty({n_ref})
+    sr = numpy.empty({n_ref})
+    zr = numpy.empty({n_ref})
+    accr = numpy.empty({n_ref})
+    Kr = numpy.empty((n_stages, {n_ref}))
+    filled = False
+    s = numpy.empty({n_robot})
+    z = numpy.empty({n_robot})
+    new = numpy.empty({n_robot})
+    acc = numpy.empty({n_robot})
+    K = numpy.empty((n_stages, {n_robot}))
+    sig = numpy.empty({n_signals})
     for i in range(lo, hi):
+        same = filled
+        for r in range({n_ref}):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range({n_ref}):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range({n_ref}):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range({n_ref}):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range({n_ref}):
+                                accr[r] += a * Kr[l, r]
+                        for r in range({n_ref}):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range({n_ref}):
+                        table[step, j, r] = zr[r]
+                    table[step, j, {n_ref}] = math.cos(zr[{heading_r}])
+                    table[step, j, {n_ref} + 1] = math.sin(zr[{heading_r}])
+                    ({ref_outputs}) = {reference_rates}(zr[{heading_r}], values[step, j, 0],
+                        values[step, j, 1])
+{ref_rates}
+                if step == n_steps:
+                    break
+                for r in range({n_ref}):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range({n_ref}):
+                        accr[r] += a * Kr[l, r]
+                for r in range({n_ref}):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = ({p})
         q = ({q})
         lim = limit[i]
-        s = numpy.empty({n_state})
-        z = numpy.empty({n_state})
-        new = numpy.empty({n_state})
-        acc = numpy.empty({n_state})
-        K = numpy.empty((n_stages, {n_state}))
-        sig = numpy.empty({n_signals})
         for r in range({n_robot}):
             s[r] = robot0[r, i]
-        for r in range({n_ref}):
-            s[{n_robot} + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range({n_state}):
+                    for r in range({n_robot}):
                         z[r] = s[r]
                 else:
-                    for r in range({n_state}):
+                    for r in range({n_robot}):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range({n_state}):
+                        for r in range({n_robot}):
                             acc[r] += a * K[l, r]
-                    for r in range({n_state}):
+                    for r in range({n_robot}):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
@@ -399,7 +459,6 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 ({nu_outputs}) = {nu_dot}({nu_state}, tau_R, tau_L, *q)
-                ({ref_outputs}) = {reference_rates}({heading_r}, v_r, omega_r)
 {rates}
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
@@ -414,63 +473,100 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range({n_state}):
+            for r in range({n_robot}):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range({n_state}):
+                for r in range({n_robot}):
                     acc[r] += a * K[l, r]
-            for r in range({n_state}):
+            for r in range({n_robot}):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range({n_state} if check_ref else {n_robot}):
+                for r in range({n_robot}):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range({n_ref}):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range({n_robot}):
-                    new[r] = s[r]
-            for r in range({n_state}):
-                s[r] = new[r]
-        for r in range({n_state}):
+                    s[r] = new[r]
+        for r in range({n_robot}):
             final[r, i] = s[r]
+        for r in range({n_ref}):
+            final[{n_robot} + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 """
 
 
+def _kernel_stage_arguments(config):
+    """The arguments of the kernel's stage: the stage's, with _HEADING_R after phi_r."""
+    args, _ = _definitions(config, "math")["stage"]
+    at = args.index(_SYMBOL["phi_r"]) + 1
+    return (*args[:at], *_HEADING_R, *args[at:])
+
+
+def _kernel_stage_source(config):
+    """The source of the kernel's stage (role "kernel_stage"): the "math" stage's source with its
+    calls of cos and sin of phi_r replaced by the arguments _HEADING_R, so that it does the same
+    operations in the same order (the same bits; SymPy would order a sum of the symbols in
+    their place differently, as it does in the point-A law)."""
+    stage_args, _ = _definitions(config, "math")["stage"]
+    head, body = function_source("stage", config, "math").split("\n", 1)
+    expected = f"def {function_name('stage', config, 'math')}({', '.join(map(str, stage_args))}):"
+    if head != expected:
+        raise RuntimeError(f"the stage's source starts with {head!r}, not {expected!r}")
+    for function, name in zip(("cos", "sin"), _HEADING_R):
+        body = body.replace(f"math.{function}(phi_r)", str(name))
+    arguments_ = ", ".join(map(str, _kernel_stage_arguments(config)))
+    source = f"def {function_name('kernel_stage', config, 'math')}({arguments_}):\n{body}"
+    for node in ast.walk(ast.parse(source)):   # a guard: the kernel tabulates nothing else of phi_r
+        if isinstance(node, ast.Call) and any(getattr(a, "id", None) == "phi_r"
+                                              for arg in node.args for a in ast.walk(arg)):
+            raise RuntimeError(f"the stage calls {ast.unparse(node)} of phi_r: the kernel "
+                               f"tabulates only its cos and sin")
+    return source
+
+
 def _kernel_source(config):
     """The source of the kernel of one configuration (_KERNEL filled in from ddmr.layout)."""
-    stage_args, _ = _definitions(config, "math")["stage"]
+    stage_args = _kernel_stage_arguments(config)
     nu_args, _ = _definitions(config, "math")["nu_dot"]
-    state = dict(zip(STATE_NAMES, (f"z[{i}]" for i in range(len(STATE_NAMES)))))
+    robot = {name: f"z[{i}]" for i, name in enumerate(ROBOT_STATE)}
+    reference = {name: f"table[step, j, {i}]"
+                 for i, name in enumerate(REFERENCE_POSE + tuple(map(str, _HEADING_R)))}
+    state = {**robot, **reference}
     signal = {**state, **{name: name for name in LAW_OUTPUTS + TORQUE_OUTPUTS + ("tau_R", "tau_L")},
               # modulo 2 pi, as ddmr.control.wrap_angle (a whole turn is no error)
               "phi_e": "(phi_e + math.pi) % (2 * math.pi) - math.pi"}
     indent = " " * 24
-    text = _KERNEL.format(
+    n_given = len(ARGUMENTS) + len(_HEADING_R)   # the state and the reference's values
+    return _KERNEL.format(
         name=function_name("kernel", config, KERNEL_BACKEND),
-        p=" ".join(f"P[{r}, i]," for r in range(len(stage_args) - len(ARGUMENTS))),
+        p=" ".join(f"P[{r}, i]," for r in range(len(stage_args) - n_given)),
         q=" ".join(f"Q[{r}, i]," for r in range(len(nu_args) - len(_NU_ARGS))),
-        n_state=len(STATE_NAMES), n_robot=len(STATE_NAMES) - len(REFERENCE_POSE),
-        n_ref=len(REFERENCE_POSE), n_signals=len(KERNEL_SIGNALS),
+        n_robot=len(ROBOT_STATE), n_ref=len(REFERENCE_POSE), n_signals=len(KERNEL_SIGNALS),
         outputs=", ".join(STAGE_OUTPUTS),
-        stage=function_name("stage", config, "math"),
-        state_args=", ".join(state[name] for name in ARGUMENTS if name in STATE_NAMES),
+        stage=function_name("kernel_stage", config, "math"),
+        state_args=", ".join(state[str(a)] for a in stage_args[:n_given] if str(a) in state),
         nu_outputs=", ".join(f"{name}_dot" for name in VELOCITY),
         nu_dot=function_name("nu_dot", config, "math"),
-        nu_state=", ".join(state[name] for name in VELOCITY),
+        nu_state=", ".join(robot[name] for name in VELOCITY),
         ref_outputs=", ".join(f"{name}_dot" for name in REFERENCE_POSE),
         reference_rates=function_name("reference_rates", config, "math"),
-        heading_r=state["phi_r"],
-        rates="\n".join(f"{' ' * 16}K[j, {i}] = {name}_dot" for i, name in enumerate(STATE_NAMES)),
+        heading_r=REFERENCE_POSE.index("phi_r"),
+        ref_rates="\n".join(f"{' ' * 20}Kr[j, {i}] = {name}_dot"
+                            for i, name in enumerate(REFERENCE_POSE)),
+        rates="\n".join(f"{' ' * 16}K[j, {i}] = {name}_dot" for i, name in enumerate(ROBOT_STATE)),
         signals="\n".join(f"{indent}sig[{i}] = {signal[name]}"
-                          for i, name in enumerate(KERNEL_SIGNALS)))
-    return text.lstrip("\n")
+                          for i, name in enumerate(KERNEL_SIGNALS))).lstrip("\n")
 
 
 def _compile(sources):

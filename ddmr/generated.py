@@ -17,24 +17,34 @@ __all__ = [
     'reference_rates_math',
     'torque_coefficients_math',
     'dynamics_coefficients_math',
+    'kernel_stage_corrected_corrected_C_math',
     'stage_corrected_corrected_A_math',
     'field_corrected_corrected_A_math',
     'rates_A_math',
+    'kernel_stage_corrected_corrected_A_math',
     'stage_corrected_printed_C_math',
     'field_corrected_printed_C_math',
+    'kernel_stage_corrected_printed_C_math',
     'stage_corrected_printed_A_math',
     'field_corrected_printed_A_math',
+    'kernel_stage_corrected_printed_A_math',
     'stage_printed_corrected_C_math',
     'field_printed_corrected_C_math',
     'fd_law_printed_math',
+    'kernel_stage_printed_corrected_C_math',
     'stage_printed_corrected_A_math',
     'field_printed_corrected_A_math',
+    'kernel_stage_printed_corrected_A_math',
     'stage_printed_printed_C_math',
     'field_printed_printed_C_math',
+    'kernel_stage_printed_printed_C_math',
     'stage_printed_printed_A_math',
     'field_printed_printed_A_math',
+    'kernel_stage_printed_printed_A_math',
     'stage_point_A_corrected_C_math',
+    'kernel_stage_point_A_corrected_C_math',
     'stage_point_A_corrected_A_math',
+    'kernel_stage_point_A_corrected_A_math',
     'stage_corrected_corrected_C_numpy',
     'rates_C_numpy',
     'torques_numpy',
@@ -66,7 +76,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '9f92550f47a7a63add7258eb639b176f'
+SOURCE_HASH = 'aa8fb173fc4d408c50df7968db7237a7'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -174,6 +184,30 @@ def dynamics_coefficients_math(m_a, m_w, I_a, I_m, I_w, L, d, R):
     return (x5*x6, R*x5, -x6*x8, x9, -x9,)
 
 
+def kernel_stage_corrected_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = sin_phi_r
+    x5 = cos_phi_r
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 - x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
 def stage_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -233,6 +267,31 @@ def rates_A_math(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plan
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
 
 
+def kernel_stage_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = sin_phi_r
+    x6 = cos_phi_r
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
 def stage_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -279,6 +338,30 @@ def field_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     x18 = 1/plant_R
     x19 = omega*plant_L*x18
     return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def kernel_stage_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = sin_phi_r
+    x5 = cos_phi_r
+    x6 = x0*x5 + x1*x4
+    x7 = -x + x_r
+    x8 = -y + y_r
+    x9 = x0*x8 + x1*x7
+    x10 = -x0*x4 + x1*x5
+    x11 = v_r*x10
+    x12 = v_r*x6
+    x13 = x0*x7 + x1*x8
+    x14 = k1*x13
+    x15 = k1*omega*x9 - k1*v + k1*x12 - k3*v + k3*x12 + k3*x14 - omega*x11 + omega_r*x11 + v_r_dot*x6 + x13
+    x16 = k2*x10
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x9 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x10 + v_r_dot*x9 - x10
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x9, -phi + phi_r, -v + x12 + x14, -omega + omega_r + v_r*x9 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
 
 
 def stage_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
@@ -329,6 +412,31 @@ def field_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     x19 = 1/plant_R
     x20 = omega*plant_L*x19
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
+
+
+def kernel_stage_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = sin_phi_r
+    x6 = cos_phi_r
+    x7 = x0*x6 + x1*x5
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x5 + x1*x6
+    x12 = v_r*x11
+    x13 = v_r*x7
+    x14 = x0*x8 + x1*x9
+    x15 = k1*x14
+    x16 = k1*omega*x10 - k1*v + k1*x13 - k3*v + k3*x13 + k3*x15 - omega*x12 + omega_r*x12 + v_r_dot*x7 + x14
+    x17 = k2*x11
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x10, -phi + phi_r, -v + x13 + x15, -omega + omega_r + v_r*x10 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
 
 
 def stage_printed_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
@@ -386,6 +494,30 @@ def fd_law_printed_math(x_e, y_e, phi_e, xdot_e, ydot_e, phidot_e, v, omega, v_r
     return (k1*k3*x_e + k1*xdot_e - k3*v + k3*x1 - phidot_e*v_r*x2 + x1 + x_e, k2*k4*x2 + k2*phidot_e*x0 - k4*omega + k4*omega_r + k4*v_r*y_e + omega_r_dot + v_r*ydot_e + v_r_dot*y_e + x2,)
 
 
+def kernel_stage_printed_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = sin_phi_r
+    x5 = cos_phi_r
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 - x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
+
+
 def stage_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -436,6 +568,31 @@ def field_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
 
 
+def kernel_stage_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = sin_phi_r
+    x6 = cos_phi_r
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 - x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
 def stage_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -482,6 +639,30 @@ def field_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omeg
     x18 = 1/plant_R
     x19 = omega*plant_L*x18
     return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
+
+
+def kernel_stage_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = sin_phi_r
+    x5 = cos_phi_r
+    x6 = x0*x5 + x1*x4
+    x7 = v_r*x6
+    x8 = -x + x_r
+    x9 = -y + y_r
+    x10 = x0*x9 + x1*x8
+    x11 = -x0*x4 + x1*x5
+    x12 = v_r*x11
+    x13 = x0*x8 + x1*x9
+    x14 = k1*x13
+    x15 = k1*omega*x10 - k1*v + k1*x7 - k3*v + k3*x14 + k3*x7 - omega*x12 + omega_r*x12 + x13 + x7
+    x16 = k2*x11
+    x17 = -k2*omega*x6 + k2*omega_r*x6 - k4*omega + k4*omega_r + k4*v_r*x10 - k4*x16 - omega*v_r*x13 + omega_r_dot - v_r**2*x11 + v_r_dot*x10 - x11
+    x18 = omega*v
+    x19 = c_tau0*x15 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x15, x17, x13, x10, -phi + phi_r, -v + x14 + x7, -omega + omega_r + v_r*x10 - x16, c_tau1*x17 + c_tau2*x18 + x19, c_tau4*x17 + c_tau5*x18 + x19,)
 
 
 def stage_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
@@ -534,6 +715,31 @@ def field_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omeg
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
 
 
+def kernel_stage_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = sin_phi_r
+    x6 = cos_phi_r
+    x7 = x0*x6 + x1*x5
+    x8 = v_r*x7
+    x9 = -x + x_r
+    x10 = -y + y_r
+    x11 = x0*x10 + x1*x9
+    x12 = -x0*x5 + x1*x6
+    x13 = v_r*x12
+    x14 = x0*x9 + x1*x10
+    x15 = k1*x14
+    x16 = k1*omega*x11 - k1*v + k1*x8 - k3*v + k3*x15 + k3*x8 - omega*x13 + omega_r*x13 + x14 + x8
+    x17 = k2*x12
+    x18 = -k2*omega*x7 + k2*omega_r*x7 - k4*omega + k4*omega_r + k4*v_r*x11 - k4*x17 - omega*v_r*x14 + omega_r_dot - v_r**2*x12 + v_r_dot*x11 - x12
+    x19 = omega*v
+    x20 = c_tau0*x16 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x16, x18, x14, x11, -phi + phi_r, -v + x15 + x8, -omega + omega_r + v_r*x11 - x17, c_tau1*x18 + c_tau2*x19 + x20, c_tau4*x18 + c_tau5*x19 + x20,)
+
+
 def stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
     x0 = math.cos(phi)
     x1 = math.sin(phi)
@@ -546,6 +752,48 @@ def stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     x8 = math.sin(phi_r)
     x9 = x1*x8
     x10 = math.cos(phi_r)
+    x11 = x0*x10
+    x12 = k1*x4
+    x13 = k1*x5
+    x14 = k1*omega
+    x15 = x1*x14
+    x16 = x0*x14
+    x17 = k1*x6
+    x18 = k1*x7
+    x19 = v_r*x9
+    x20 = v_r*x11
+    x21 = omega*v_r
+    x22 = x0*x8
+    x23 = x1*x10
+    x24 = omega_r*v_r
+    x25 = -k1*v + k1*x19 + k1*x20 - k3*v + k3*x12 + k3*x13 - k3*x17 - k3*x18 + k3*x19 + k3*x20 + v_r_dot*x11 + v_r_dot*x9 + x*x15 - x15*x_r - x16*y + x16*y_r + x21*x22 - x21*x23 - x22*x24 + x23*x24 + x4 + x5 - x6 - x7
+    x26 = 1/d
+    x27 = k1*x26
+    x28 = x1*x27*x_r
+    x29 = x0*x27*y
+    x30 = x14*x26
+    x31 = v_r*x23*x26
+    x32 = omega*x26
+    x33 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x26 + k1*k4*x0*x26*y_r + k1*omega*x*x0*x26 + k1*omega*x1*x26*y + k1*v_r*x0*x26*x8 - k1*x31 - k4*omega + k4*v_r*x0*x26*x8 - k4*x28 - k4*x29 - k4*x31 + omega_r*v_r*x0*x10*x26 + omega_r*v_r*x1*x26*x8 + v_r_dot*x0*x26*x8 - v_r_dot*x23*x26 - x14 - x19*x32 - x20*x32 - x30*x4 - x30*x5
+    x34 = -x + x_r
+    x35 = -y + y_r
+    x36 = omega*v
+    x37 = c_tau0*x25 + c_tau3*omega**2
+    return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x25, x33, x0*x34 + x1*x35, x0*x35 - x1*x34, -phi + phi_r, -v + x12 + x13 - x17 - x18 + x19 + x20, k1*x*x1*x26 + k1*x0*x26*y_r - omega + v_r*x0*x26*x8 - x28 - x29 - x31, c_tau1*x33 + c_tau2*x36 + x37, c_tau4*x33 + c_tau5*x36 + x37,)
+
+
+def kernel_stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = 1/plant_R
+    x3 = omega*plant_L*x2
+    x4 = x0*x_r
+    x5 = x1*y_r
+    x6 = x*x0
+    x7 = x1*y
+    x8 = sin_phi_r
+    x9 = x1*x8
+    x10 = cos_phi_r
     x11 = x0*x10
     x12 = k1*x4
     x13 = k1*x5
@@ -589,6 +837,49 @@ def stage_point_A_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     x9 = math.sin(phi_r)
     x10 = x1*x9
     x11 = math.cos(phi_r)
+    x12 = x0*x11
+    x13 = k1*x5
+    x14 = k1*x6
+    x15 = k1*omega
+    x16 = x1*x15
+    x17 = x0*x15
+    x18 = k1*x7
+    x19 = k1*x8
+    x20 = v_r*x10
+    x21 = v_r*x12
+    x22 = omega*v_r
+    x23 = x0*x9
+    x24 = x1*x11
+    x25 = omega_r*v_r
+    x26 = -k1*v + k1*x20 + k1*x21 - k3*v + k3*x13 + k3*x14 - k3*x18 - k3*x19 + k3*x20 + k3*x21 + v_r_dot*x10 + v_r_dot*x12 + x*x16 - x16*x_r - x17*y + x17*y_r + x22*x23 - x22*x24 - x23*x25 + x24*x25 + x5 + x6 - x7 - x8
+    x27 = 1/d
+    x28 = k1*x27
+    x29 = x1*x28*x_r
+    x30 = x0*x28*y
+    x31 = x15*x27
+    x32 = v_r*x24*x27
+    x33 = omega*x27
+    x34 = d*x*x1 - d*x0*y + d*x0*y_r - d*x1*x_r + k1*k4*x*x1*x27 + k1*k4*x0*x27*y_r + k1*omega*x*x0*x27 + k1*omega*x1*x27*y + k1*v_r*x0*x27*x9 - k1*x32 - k4*omega + k4*v_r*x0*x27*x9 - k4*x29 - k4*x30 - k4*x32 + omega_r*v_r*x0*x11*x27 + omega_r*v_r*x1*x27*x9 + v_r_dot*x0*x27*x9 - v_r_dot*x24*x27 - x15 - x20*x33 - x21*x33 - x31*x5 - x31*x6
+    x35 = -x + x_r
+    x36 = -y + y_r
+    x37 = omega*v
+    x38 = c_tau0*x26 + c_tau3*omega**2
+    return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
+
+
+def kernel_stage_point_A_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = math.cos(phi)
+    x1 = math.sin(phi)
+    x2 = omega*plant_d
+    x3 = 1/plant_R
+    x4 = omega*plant_L*x3
+    x5 = x0*x_r
+    x6 = x1*y_r
+    x7 = x*x0
+    x8 = x1*y
+    x9 = sin_phi_r
+    x10 = x1*x9
+    x11 = cos_phi_r
     x12 = x0*x11
     x13 = k1*x5
     x14 = k1*x6
@@ -966,46 +1257,94 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1013,9 +1352,6 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1031,9 +1367,9 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1049,30 +1385,34 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1081,46 +1421,94 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1128,9 +1516,6 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1146,9 +1531,9 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1164,30 +1549,34 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1196,46 +1585,94 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1243,9 +1680,6 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1261,9 +1695,9 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1279,30 +1713,34 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1311,46 +1749,94 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_corrected_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1358,9 +1844,6 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1376,9 +1859,9 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1394,30 +1877,34 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1426,46 +1913,94 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1473,9 +2008,6 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1491,9 +2023,9 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1509,30 +2041,34 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1541,46 +2077,94 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1588,9 +2172,6 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1606,9 +2187,9 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1624,30 +2205,34 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1656,46 +2241,94 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1703,9 +2336,6 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1721,9 +2351,9 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1739,30 +2369,34 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1771,46 +2405,94 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_printed_printed_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1818,9 +2500,6 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1836,9 +2515,9 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1854,30 +2533,34 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -1886,46 +2569,94 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_C_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1933,9 +2664,6 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -1951,9 +2679,9 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -1969,30 +2697,34 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd
 
@@ -2001,46 +2733,94 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         check_ref, codes, rec, final, peaks, t_diverged):
     n_steps = values.shape[0] - 1
     n_stages = hb.shape[0]
+    table = numpy.empty((n_steps + 1, n_stages, 3 + 2))
+    start = numpy.empty(3)
+    sr = numpy.empty(3)
+    zr = numpy.empty(3)
+    accr = numpy.empty(3)
+    Kr = numpy.empty((n_stages, 3))
+    filled = False
+    s = numpy.empty(7)
+    z = numpy.empty(7)
+    new = numpy.empty(7)
+    acc = numpy.empty(7)
+    K = numpy.empty((n_stages, 7))
+    sig = numpy.empty(21)
     for i in range(lo, hi):
+        same = filled
+        for r in range(3):
+            same = same and ref0[r, i] == start[r] and (
+                math.copysign(1.0, ref0[r, i]) == math.copysign(1.0, start[r]))
+        if not same:
+            for r in range(3):
+                start[r] = ref0[r, i]
+                sr[r] = ref0[r, i]
+            for step in range(n_steps + 1):
+                for j in range(1 if step == n_steps else n_stages):
+                    if j == 0:
+                        for r in range(3):
+                            zr[r] = sr[r]
+                    else:
+                        for r in range(3):
+                            accr[r] = 0.0
+                        for c in range(nonzero[j, 0]):
+                            l = nonzero[j, 1 + c]
+                            a = hA[j, l]
+                            for r in range(3):
+                                accr[r] += a * Kr[l, r]
+                        for r in range(3):
+                            zr[r] = sr[r] + accr[r]
+                    for r in range(3):
+                        table[step, j, r] = zr[r]
+                    table[step, j, 3] = math.cos(zr[2])
+                    table[step, j, 3 + 1] = math.sin(zr[2])
+                    (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(zr[2], values[step, j, 0],
+                        values[step, j, 1])
+                    Kr[j, 0] = x_r_dot
+                    Kr[j, 1] = y_r_dot
+                    Kr[j, 2] = phi_r_dot
+                if step == n_steps:
+                    break
+                for r in range(3):
+                    accr[r] = 0.0
+                for c in range(nonzero[n_stages, 0]):
+                    l = nonzero[n_stages, 1 + c]
+                    a = hb[l]
+                    for r in range(3):
+                        accr[r] += a * Kr[l, r]
+                for r in range(3):
+                    sr[r] = sr[r] + accr[r]
+            filled = True
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        s = numpy.empty(10)
-        z = numpy.empty(10)
-        new = numpy.empty(10)
-        acc = numpy.empty(10)
-        K = numpy.empty((n_stages, 10))
-        sig = numpy.empty(21)
         for r in range(7):
             s[r] = robot0[r, i]
-        for r in range(3):
-            s[7 + r] = ref0[r, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r]
                 else:
-                    for r in range(10):
+                    for r in range(7):
                         acc[r] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(10):
+                        for r in range(7):
                             acc[r] += a * K[l, r]
-                    for r in range(10):
+                    for r in range(7):
                         z[r] = s[r] + acc[r]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = stage_point_A_corrected_A_math(z[0], z[1], z[2], z[3], z[4], z[7], z[8], z[9], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
                 (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
-                (x_r_dot, y_r_dot, phi_r_dot) = reference_rates_math(z[9], v_r, omega_r)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2048,9 +2828,6 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 K[j, 4] = omega_dot
                 K[j, 5] = theta_R_dot
                 K[j, 6] = theta_L_dot
-                K[j, 7] = x_r_dot
-                K[j, 8] = y_r_dot
-                K[j, 9] = phi_r_dot
                 if j == 0:
                     a, b = abs(tau_R), abs(tau_L)
                     m = b if a != a else (a if b != b else max(a, b))
@@ -2066,9 +2843,9 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                         sig[4] = z[4]
                         sig[5] = z[5]
                         sig[6] = z[6]
-                        sig[7] = z[7]
-                        sig[8] = z[8]
-                        sig[9] = z[9]
+                        sig[7] = table[step, j, 0]
+                        sig[8] = table[step, j, 1]
+                        sig[9] = table[step, j, 2]
                         sig[10] = u1
                         sig[11] = u2
                         sig[12] = x_e
@@ -2084,29 +2861,33 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(10):
+            for r in range(7):
                 acc[r] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(10):
+                for r in range(7):
                     acc[r] += a * K[l, r]
-            for r in range(10):
+            for r in range(7):
                 new[r] = s[r] + acc[r]
             if alive:
                 ok = True
-                for r in range(10 if check_ref else 7):
+                for r in range(7):
                     if not abs(new[r]) <= state_limit:
                         ok = False
+                if check_ref:
+                    for r in range(3):
+                        if not abs(table[step + 1, 0, r]) <= state_limit:
+                            ok = False
                 if not ok:
                     alive = False
                     t_diverged[i] = step * h + h
-            if not alive:
+            if alive:
                 for r in range(7):
-                    new[r] = s[r]
-            for r in range(10):
-                s[r] = new[r]
-        for r in range(10):
+                    s[r] = new[r]
+        for r in range(7):
             final[r, i] = s[r]
+        for r in range(3):
+            final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
         peaks[1, i] = peak_cmd

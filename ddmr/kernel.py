@@ -32,7 +32,7 @@ from . import codegen
 __all__ = ["compiled", "threads", "run"]
 
 #: The "math" backend's roles the kernel calls.
-CALLEES = ("stage", "nu_dot", "reference_rates")
+CALLEES = ("kernel_stage", "nu_dot", "reference_rates")
 
 
 @functools.lru_cache(maxsize=None)
