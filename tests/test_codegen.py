@@ -151,3 +151,20 @@ def test_the_hash_covers_every_module_the_generator_imports_and_sympy():
             "symbols"} <= set(codegen.sources())
     assert "generated" not in codegen.sources() and "simulation" not in codegen.sources()
     assert codegen.source_hash() != codegen.source_hash(("codegen",))
+
+
+def test_the_kernels_stage_is_the_stage_with_cos_and_sin_of_phi_r_given_bit_for_bit():
+    import math
+    import random
+    rng = random.Random(3)
+    for config in codegen.configurations():
+        stage = getattr(generated, codegen.function_name("stage", config, "math"))
+        given = getattr(generated, codegen.function_name("kernel_stage", config, "math"))
+        n = len(inspect.signature(stage).parameters)
+        assert len(inspect.signature(given).parameters) == n + 2
+        at = list(inspect.signature(stage).parameters).index("phi_r") + 1
+        for _ in range(20):
+            args = [rng.uniform(0.1, 2.0) for _ in range(n)]
+            phi_r = args[at - 1]
+            assert given(*args[:at], math.cos(phi_r), math.sin(phi_r), *args[at:]) == stage(*args), config
+        assert "phi_r)" not in inspect.getsource(given).split("\n", 1)[1], config

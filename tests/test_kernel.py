@@ -177,3 +177,86 @@ def test_compilation_is_bounded_cold_and_cached_by_numba_warm(tmp_path):
     (cold, _), (warm, _) = seconds
     assert cold <= 20.0 and warm < 1.0, seconds
     assert any((tmp_path / "numba").rglob("*.nbi")), "Numba's cache index was not written"
+
+
+# --- the reference pose integrated apart, the tableau's zeros skipped ------------------------------
+
+def test_the_kernels_sparse_tableau_holds_every_nonzero_coefficient_and_only_those():
+    for name, make in batch.tableaus.TABLEAUS.items():
+        A, b, _, _ = make()
+        table = batch._nonzero(A, b)
+        rebuilt = np.zeros((len(b) + 1, len(b)))
+        for j, row in enumerate([*A, b]):
+            count, columns = table[j, 0], table[j, 1:1 + table[j, 0]]
+            assert list(columns) == sorted(columns) and not table[j, 1 + count:].any(), (name, j)
+            rebuilt[j, columns] = row[columns]
+            assert np.all(row[columns] != 0), (name, j)
+        np.testing.assert_array_equal(rebuilt, np.vstack([A, b]), err_msg=name)
+
+
+def _plain_reference(start, reference, tableau, n_steps, h):
+    """The reference pose at the start of every step by plain Python: reference_rates (the "math"
+    backend, in Python's math) summed over the stages term by term, zeros included, in the order
+    of the stages: the kernel's table must be these bits."""
+    rates = codegen.functions(LoopConfig(), "math", ("reference_rates",))["reference_rates"]
+    A, b, c, _ = tableau
+    s, poses = list(start), [tuple(start)]
+    for step in range(n_steps):
+        K = []
+        for j in range(len(b)):
+            z = [s[r] + sum((h * A[j, l] * K[l][r] for l in range(j)), 0.0) for r in range(3)]
+            v_r, omega_r, _, _ = reference(step * h + c[j] * h)
+            K.append(rates(z[2], v_r, omega_r))
+        s = [s[r] + sum((h * b[l] * K[l][r] for l in range(len(b))), 0.0) for r in range(3)]
+        poses.append(tuple(s))
+    return np.array(poses).T
+
+
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
+def test_the_kernels_reference_pose_is_the_stage_sums_in_order_bit_for_bit():
+    from ddmr.scenario import paper_reference
+    solver = FixedStep(step=0.05, output_step=0.05, engine="compiled")   # DOP853
+    start = Start(reference_pose=(0.1, -0.2, 0.3))
+    run = batch.simulate_batch(t_final=1.0, start=start, solver=solver)
+    assert run.engine == "compiled", run.settings["fallback"]
+    expected = _plain_reference((0.1, -0.2, 0.3), paper_reference, batch.tableaus.dop853(), 20, 0.05)
+    for r, name in enumerate(("x_r", "y_r", "phi_r")):
+        np.testing.assert_array_equal(run[name][0], expected[r], err_msg=name)
+        assert run.final[name][0] == expected[r][-1], name
+
+
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
+def test_runs_with_different_reference_starts_get_what_each_gets_alone(monkeypatch):
+    # the starts alternate (the table is recomputed at every run) and differ in one entry each
+    poses = [(0.0, 0.0, 0.0), (0.0, 0.4, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, -0.5), (0.3, 0.0, -0.5)]
+    plants = [TABLE_I, dataclasses.replace(TABLE_I, m_a=12.0)] * 2 + [TABLE_I]
+    kwargs = dict(t_final=1.0, solver=COMPILED)
+    alone = [batch.simulate_batch(plant, start=Start(reference_pose=pose), **kwargs)
+             for plant, pose in zip(plants, poses)]
+    for count in (1, 2):
+        monkeypatch.setattr(kernel, "threads", lambda n, count=count: count)
+        run = batch.simulate_batch(plants, start=Start(reference_pose=tuple(zip(*poses))), **kwargs)
+        for i, single in enumerate(alone):
+            for name in batch.RECORDABLE:
+                np.testing.assert_array_equal(run[name][i], single[name][0], err_msg=(count, i, name))
+            for name in single.final:
+                assert run.final[name][i] == single.final[name][0], (count, i, name)
+
+
+def _straight(t):
+    return 2.0, 0.0, 0.0, 0.0
+
+
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
+def test_a_reference_that_leaves_the_state_limit_marks_its_run_diverged_as_on_the_numpy_path():
+    # the reference of run 1 runs out through x = 200 at t = 0.5 s; its robot, behind, does not
+    kwargs = dict(reference=_straight, t_final=1.0,
+                  start=Start(pose=([0.0, 198.0], 0.0, 0.0), reference_pose=([0.0, 199.0], 0.0, 0.0)))
+    solver = FixedStep(tableau="RK4", step=0.01, state_limit=200.0)
+    expected = batch.simulate_batch(solver=solver, **kwargs)
+    run = batch.simulate_batch(solver=dataclasses.replace(solver, engine="compiled"), **kwargs)
+    assert expected.diverged.tolist() == run.diverged.tolist() == [False, True]
+    assert np.nanmax(np.abs(run["x"][1])) < 200.0
+    np.testing.assert_array_equal(run.t_diverged, expected.t_diverged)
+    for name in batch.RECORDABLE:
+        assert np.array_equal(np.isnan(run[name]), np.isnan(expected[name])), name
