@@ -44,8 +44,10 @@ def test_the_committed_module_holds_every_configuration_and_nothing_else():
             if backend == "math" and config.law != "point_A":   # the scalar loop of the laws (27)
                 roles += ["field", "fd_law"]
             expected |= {codegen.function_name(role, config, backend) for role in roles}
-        # the compiled batch's kernel (ddmr.kernel compiles it with Numba): one per configuration
+        # the compiled batch's kernel (ddmr.kernel compiles it with Numba) and the stage it calls
+        # (cos and sin of phi_r given): one each per configuration
         expected.add(codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
+        expected.add(codegen.function_name("kernel_stage", config, "math"))
     assert set(generated.__all__) - {"SOURCE_HASH", "SOURCES"} == expected
     assert all(callable(getattr(generated, name)) for name in expected)
 
