@@ -380,10 +380,6 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
     accr = numpy.empty({n_ref})
     Kr = numpy.empty((n_stages, {n_ref}))
     filled = False
-    s = numpy.empty({n_robot})
-    z = numpy.empty({n_robot})
-    new = numpy.empty({n_robot})
-    acc = numpy.empty({n_robot})
     K = numpy.empty((n_stages, {n_robot}))
     sig = numpy.empty({n_signals})
     for i in range(lo, hi):
@@ -432,26 +428,21 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
         p = ({p})
         q = ({q})
         lim = limit[i]
-        for r in range({n_robot}):
-            s[r] = robot0[r, i]
+{start}
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range({n_robot}):
-                        z[r] = s[r]
+{first_stage}
                 else:
-                    for r in range({n_robot}):
-                        acc[r] = 0.0
+{zero_sums}
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range({n_robot}):
-                            acc[r] += a * K[l, r]
-                    for r in range({n_robot}):
-                        z[r] = s[r] + acc[r]
+{add_stage}
+{stage_sums}
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
                 ({outputs}) = {stage}({state_args}, v_r, omega_r, values[step, j, 2],
@@ -473,20 +464,14 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range({n_robot}):
-                acc[r] = 0.0
+{zero_step_sums}
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range({n_robot}):
-                    acc[r] += a * K[l, r]
-            for r in range({n_robot}):
-                new[r] = s[r] + acc[r]
+{add_step}
+{step_sums}
             if alive:
-                ok = True
-                for r in range({n_robot}):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = {robot_ok}
                 if check_ref:
                     for r in range({n_ref}):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -495,10 +480,8 @@ def {name}(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, sta
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range({n_robot}):
-                    s[r] = new[r]
-        for r in range({n_robot}):
-            final[r, i] = s[r]
+{advance}
+{final}
         for r in range({n_ref}):
             final[{n_robot} + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -539,7 +522,12 @@ def _kernel_source(config):
     """The source of the kernel of one configuration (_KERNEL filled in from ddmr.layout)."""
     stage_args = _kernel_stage_arguments(config)
     nu_args, _ = _definitions(config, "math")["nu_dot"]
-    robot = {name: f"z[{i}]" for i, name in enumerate(ROBOT_STATE)}
+    # the robot's state in scalars: s<r> at the step's start, z<r> at the stage, d<r> their sums
+    robot = {name: f"z{i}" for i, name in enumerate(ROBOT_STATE)}
+    rows = range(len(ROBOT_STATE))
+
+    def lines(indent, template):
+        return "\n".join(" " * indent + template.format(r=r) for r in rows)
     reference = {name: f"table[step, j, {i}]"
                  for i, name in enumerate(REFERENCE_POSE + tuple(map(str, _HEADING_R)))}
     state = {**robot, **reference}
@@ -565,6 +553,12 @@ def _kernel_source(config):
         ref_rates="\n".join(f"{' ' * 20}Kr[j, {i}] = {name}_dot"
                             for i, name in enumerate(REFERENCE_POSE)),
         rates="\n".join(f"{' ' * 16}K[j, {i}] = {name}_dot" for i, name in enumerate(ROBOT_STATE)),
+        start=lines(8, "s{r} = robot0[{r}, i]"), first_stage=lines(20, "z{r} = s{r}"),
+        zero_sums=lines(20, "d{r} = 0.0"), add_stage=lines(24, "d{r} += a * K[l, {r}]"),
+        stage_sums=lines(20, "z{r} = s{r} + d{r}"), zero_step_sums=lines(12, "d{r} = 0.0"),
+        add_step=lines(16, "d{r} += a * K[l, {r}]"), step_sums=lines(12, "n{r} = s{r} + d{r}"),
+        robot_ok=" and ".join(f"abs(n{r}) <= state_limit" for r in rows),
+        advance=lines(16, "s{r} = n{r}"), final=lines(8, "final[{r}, i] = s{r}"),
         signals="\n".join(f"{indent}sig[{i}] = {signal[name]}"
                           for i, name in enumerate(KERNEL_SIGNALS))).lstrip("\n")
 

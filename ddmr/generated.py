@@ -76,7 +76,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = 'aa8fb173fc4d408c50df7968db7237a7'
+SOURCE_HASH = '77651764416298c815fc785256f4bd2f'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -1264,10 +1264,6 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -1318,33 +1314,58 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1360,13 +1381,13 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -1385,20 +1406,32 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -1407,10 +1440,20 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -1428,10 +1471,6 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -1482,33 +1521,58 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1524,13 +1588,13 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -1549,20 +1613,32 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -1571,10 +1647,20 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -1592,10 +1678,6 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -1646,33 +1728,58 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1688,13 +1795,13 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -1713,20 +1820,32 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -1735,10 +1854,20 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -1756,10 +1885,6 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -1810,33 +1935,58 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -1852,13 +2002,13 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -1877,20 +2027,32 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -1899,10 +2061,20 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -1920,10 +2092,6 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -1974,33 +2142,58 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2016,13 +2209,13 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2041,20 +2234,32 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2063,10 +2268,20 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -2084,10 +2299,6 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -2138,33 +2349,58 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2180,13 +2416,13 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2205,20 +2441,32 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2227,10 +2475,20 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -2248,10 +2506,6 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -2302,33 +2556,58 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2344,13 +2623,13 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2369,20 +2648,32 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2391,10 +2682,20 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -2412,10 +2713,6 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -2466,33 +2763,58 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2508,13 +2830,13 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2533,20 +2855,32 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2555,10 +2889,20 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -2576,10 +2920,6 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -2630,33 +2970,58 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_C_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2672,13 +3037,13 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2697,20 +3062,32 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2719,10 +3096,20 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
@@ -2740,10 +3127,6 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    s = numpy.empty(7)
-    z = numpy.empty(7)
-    new = numpy.empty(7)
-    acc = numpy.empty(7)
     K = numpy.empty((n_stages, 7))
     sig = numpy.empty(21)
     for i in range(lo, hi):
@@ -2794,33 +3177,58 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
         p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
         q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
         lim = limit[i]
-        for r in range(7):
-            s[r] = robot0[r, i]
+        s0 = robot0[0, i]
+        s1 = robot0[1, i]
+        s2 = robot0[2, i]
+        s3 = robot0[3, i]
+        s4 = robot0[4, i]
+        s5 = robot0[5, i]
+        s6 = robot0[6, i]
         alive = True
         peak = 0.0
         peak_cmd = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    for r in range(7):
-                        z[r] = s[r]
+                    z0 = s0
+                    z1 = s1
+                    z2 = s2
+                    z3 = s3
+                    z4 = s4
+                    z5 = s5
+                    z6 = s6
                 else:
-                    for r in range(7):
-                        acc[r] = 0.0
+                    d0 = 0.0
+                    d1 = 0.0
+                    d2 = 0.0
+                    d3 = 0.0
+                    d4 = 0.0
+                    d5 = 0.0
+                    d6 = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        for r in range(7):
-                            acc[r] += a * K[l, r]
-                    for r in range(7):
-                        z[r] = s[r] + acc[r]
+                        d0 += a * K[l, 0]
+                        d1 += a * K[l, 1]
+                        d2 += a * K[l, 2]
+                        d3 += a * K[l, 3]
+                        d4 += a * K[l, 4]
+                        d5 += a * K[l, 5]
+                        d6 += a * K[l, 6]
+                    z0 = s0 + d0
+                    z1 = s1 + d1
+                    z2 = s2 + d2
+                    z3 = s3 + d3
+                    z4 = s4 + d4
+                    z5 = s5 + d5
+                    z6 = s6 + d6
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_A_math(z[0], z[1], z[2], z[3], z[4], table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
+                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
                     values[step, j, 3], *p)
                 tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
                 tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z[3], z[4], tau_R, tau_L, *q)
+                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
                 K[j, 0] = x_dot
                 K[j, 1] = y_dot
                 K[j, 2] = phi_dot
@@ -2836,13 +3244,13 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     m = b if a != a else (a if b != b else max(a, b))
                     peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z[0]
-                        sig[1] = z[1]
-                        sig[2] = z[2]
-                        sig[3] = z[3]
-                        sig[4] = z[4]
-                        sig[5] = z[5]
-                        sig[6] = z[6]
+                        sig[0] = z0
+                        sig[1] = z1
+                        sig[2] = z2
+                        sig[3] = z3
+                        sig[4] = z4
+                        sig[5] = z5
+                        sig[6] = z6
                         sig[7] = table[step, j, 0]
                         sig[8] = table[step, j, 1]
                         sig[9] = table[step, j, 2]
@@ -2861,20 +3269,32 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                             rec[c, i, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            for r in range(7):
-                acc[r] = 0.0
+            d0 = 0.0
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            d4 = 0.0
+            d5 = 0.0
+            d6 = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                for r in range(7):
-                    acc[r] += a * K[l, r]
-            for r in range(7):
-                new[r] = s[r] + acc[r]
+                d0 += a * K[l, 0]
+                d1 += a * K[l, 1]
+                d2 += a * K[l, 2]
+                d3 += a * K[l, 3]
+                d4 += a * K[l, 4]
+                d5 += a * K[l, 5]
+                d6 += a * K[l, 6]
+            n0 = s0 + d0
+            n1 = s1 + d1
+            n2 = s2 + d2
+            n3 = s3 + d3
+            n4 = s4 + d4
+            n5 = s5 + d5
+            n6 = s6 + d6
             if alive:
-                ok = True
-                for r in range(7):
-                    if not abs(new[r]) <= state_limit:
-                        ok = False
+                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
                 if check_ref:
                     for r in range(3):
                         if not abs(table[step + 1, 0, r]) <= state_limit:
@@ -2883,10 +3303,20 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                     alive = False
                     t_diverged[i] = step * h + h
             if alive:
-                for r in range(7):
-                    s[r] = new[r]
-        for r in range(7):
-            final[r, i] = s[r]
+                s0 = n0
+                s1 = n1
+                s2 = n2
+                s3 = n3
+                s4 = n4
+                s5 = n5
+                s6 = n6
+        final[0, i] = s0
+        final[1, i] = s1
+        final[2, i] = s2
+        final[3, i] = s3
+        final[4, i] = s4
+        final[5, i] = s5
+        final[6, i] = s6
         for r in range(3):
             final[7 + r, i] = table[n_steps, 0, r]
         peaks[0, i] = peak
