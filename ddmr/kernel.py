@@ -2,7 +2,9 @@
 with the rest of the loop's functions under the same SOURCE_HASH) compiled by Numba.
 
 The kernel is plain Python in the committed module; here it is compiled in nopython mode with the
-"math" backend's functions it calls, themselves compiled, as its globals.  Numba's own cache
+"math" backend's functions it calls, themselves compiled, as its globals (CALLEES: kernel_stage
+is the stage with cos and sin of phi_r given, since the kernel integrates the reference pose
+once per thread and reference start, into a table, and the runs integrate the 7 robot states).  Numba's own cache
 (cache=True) keeps the machine code beside the module (ddmr/__pycache__, or Numba's user-wide
 cache directory, NUMBA_CACHE_DIR, where that is not writable), keyed by the module's content:
 a regenerated module is compiled again.  Nothing else is cached, nothing is executed from a file.
