@@ -76,7 +76,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '5c741f2532724c6583faee9d47097c03'
+SOURCE_HASH = '4a3ebeb20fa06f10594955188a36942d'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 
@@ -184,9 +184,9 @@ def dynamics_coefficients_math(m_a, m_w, I_a, I_m, I_w, L, d, R):
     return (x5*x6, R*x5, -x6*x8, x9, -x9,)
 
 
-def kernel_stage_corrected_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_corrected_corrected_C_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = 1/plant_R
     x3 = omega*plant_L*x2
     x4 = sin_phi_r
@@ -267,9 +267,9 @@ def rates_A_math(phi, v, omega, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plan
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4,)
 
 
-def kernel_stage_corrected_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_corrected_corrected_A_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = omega*plant_d
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
@@ -340,9 +340,9 @@ def field_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
 
 
-def kernel_stage_corrected_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_corrected_printed_C_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = 1/plant_R
     x3 = omega*plant_L*x2
     x4 = sin_phi_r
@@ -414,9 +414,9 @@ def field_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
 
 
-def kernel_stage_corrected_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_corrected_printed_A_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = omega*plant_d
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
@@ -494,9 +494,9 @@ def fd_law_printed_math(x_e, y_e, phi_e, xdot_e, ydot_e, phidot_e, v, omega, v_r
     return (k1*k3*x_e + k1*xdot_e - k3*v + k3*x1 - phidot_e*v_r*x2 + x1 + x_e, k2*k4*x2 + k2*phidot_e*x0 - k4*omega + k4*omega_r + k4*v_r*y_e + omega_r_dot + v_r*ydot_e + v_r_dot*y_e + x2,)
 
 
-def kernel_stage_printed_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_printed_corrected_C_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = 1/plant_R
     x3 = omega*plant_L*x2
     x4 = sin_phi_r
@@ -568,9 +568,9 @@ def field_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
 
 
-def kernel_stage_printed_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_printed_corrected_A_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = omega*plant_d
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
@@ -641,9 +641,9 @@ def field_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omeg
     return (v*x0, v*x1, omega, c_nu0*x2 + c_nu1*x16 + c_nu1*x17, c_nu2*x12 + c_nu3*x16 + c_nu4*x17, v*x18 + x19, v*x18 - x19, v_r*x3, v_r*x4, omega_r,)
 
 
-def kernel_stage_printed_printed_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_printed_printed_C_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = 1/plant_R
     x3 = omega*plant_L*x2
     x4 = sin_phi_r
@@ -715,9 +715,9 @@ def field_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, omeg
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, c_nu0*x3 + c_nu1*x17 + c_nu1*x18, c_nu2*x13 + c_nu3*x17 + c_nu4*x18, v*x19 + x20, v*x19 - x20, v_r*x4, v_r*x5, omega_r,)
 
 
-def kernel_stage_printed_printed_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_printed_printed_A_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = omega*plant_d
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
@@ -782,9 +782,9 @@ def stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0, v*x1, omega, v*x2 + x3, v*x2 - x3, x25, x33, x0*x34 + x1*x35, x0*x35 - x1*x34, -phi + phi_r, -v + x12 + x13 - x17 - x18 + x19 + x20, k1*x*x1*x26 + k1*x0*x26*y_r - omega + v_r*x0*x26*x8 - x28 - x29 - x31, c_tau1*x33 + c_tau2*x36 + x37, c_tau4*x33 + c_tau5*x36 + x37,)
 
 
-def kernel_stage_point_A_corrected_C_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_point_A_corrected_C_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = 1/plant_R
     x3 = omega*plant_L*x2
     x4 = x0*x_r
@@ -867,9 +867,9 @@ def stage_point_A_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, v_r, om
     return (v*x0 - x1*x2, v*x1 + x0*x2, omega, v*x3 + x4, v*x3 - x4, x26, x34, x0*x35 + x1*x36, x0*x36 - x1*x35, -phi + phi_r, -v + x13 + x14 - x18 - x19 + x20 + x21, k1*x*x1*x27 + k1*x0*x27*y_r - omega + v_r*x0*x27*x9 - x29 - x30 - x32, c_tau1*x34 + c_tau2*x37 + x38, c_tau4*x34 + c_tau5*x37 + x38,)
 
 
-def kernel_stage_point_A_corrected_A_math(x, y, phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
-    x0 = math.cos(phi)
-    x1 = math.sin(phi)
+def kernel_stage_point_A_corrected_A_math(x, y, phi, cos_phi, sin_phi, v, omega, x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot, m_a, m_w, I_a, I_m, I_w, L, d, R, k1, k2, k3, k4, c_tau0, c_tau1, c_tau2, c_tau3, c_tau4, c_tau5, plant_m_a, plant_m_w, plant_I_a, plant_I_m, plant_I_w, plant_L, plant_d, plant_R):
+    x0 = cos_phi
+    x1 = sin_phi
     x2 = omega*plant_d
     x3 = 1/plant_R
     x4 = omega*plant_L*x3
@@ -1264,9 +1264,21 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -1311,153 +1323,232 @@ def kernel_corrected_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_C_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -1471,9 +1562,21 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -1518,153 +1621,232 @@ def kernel_corrected_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, n
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_corrected_A_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -1678,9 +1860,21 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -1725,153 +1919,232 @@ def kernel_corrected_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_C_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -1885,9 +2158,21 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -1932,153 +2217,232 @@ def kernel_corrected_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_corrected_printed_A_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -2092,9 +2456,21 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -2139,153 +2515,232 @@ def kernel_printed_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_C_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -2299,9 +2754,21 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -2346,153 +2813,232 @@ def kernel_printed_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_corrected_A_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -2506,9 +3052,21 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -2553,153 +3111,232 @@ def kernel_printed_printed_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_C_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -2713,9 +3350,21 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -2760,153 +3409,232 @@ def kernel_printed_printed_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonze
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_printed_printed_A_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -2920,9 +3648,21 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -2967,153 +3707,232 @@ def kernel_point_A_corrected_C_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_C_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_C_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb
 
 
 def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, nonzero, hb, h, k, limit, state_limit,
@@ -3127,9 +3946,21 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
     accr = numpy.empty(3)
     Kr = numpy.empty((n_stages, 3))
     filled = False
-    K = numpy.empty((n_stages, 7))
+    S = numpy.empty((7, 16))
+    Z = numpy.empty((7, 16))
+    D = numpy.empty((7, 16))
+    K = numpy.empty((n_stages, 7, 16))
+    PB = numpy.empty((26, 16))
+    QB = numpy.empty((5, 16))
+    LIM = numpy.empty(16)
+    CS = numpy.empty((2, 16))
+    OUT = numpy.empty((16, 16))
+    alive = numpy.empty(16, dtype=numpy.bool_)
+    peak = numpy.empty(16)
+    peak_cmd = numpy.empty(16)
     sig = numpy.empty(21)
-    for i in range(lo, hi):
+    i = lo
+    while i < hi:
         same = filled
         for r in range(3):
             same = same and ref0[r, i] == start[r] and (
@@ -3174,150 +4005,229 @@ def kernel_point_A_corrected_A_numba(lo, hi, robot0, ref0, P, Q, values, hA, non
                 for r in range(3):
                     sr[r] = sr[r] + accr[r]
             filled = True
-        p = (P[0, i], P[1, i], P[2, i], P[3, i], P[4, i], P[5, i], P[6, i], P[7, i], P[8, i], P[9, i], P[10, i], P[11, i], P[12, i], P[13, i], P[14, i], P[15, i], P[16, i], P[17, i], P[18, i], P[19, i], P[20, i], P[21, i], P[22, i], P[23, i], P[24, i], P[25, i],)
-        q = (Q[0, i], Q[1, i], Q[2, i], Q[3, i], Q[4, i],)
-        lim = limit[i]
-        s0 = robot0[0, i]
-        s1 = robot0[1, i]
-        s2 = robot0[2, i]
-        s3 = robot0[3, i]
-        s4 = robot0[4, i]
-        s5 = robot0[5, i]
-        s6 = robot0[6, i]
-        alive = True
-        peak = 0.0
-        peak_cmd = 0.0
+        # a block: run i and the runs after it that share its reference start, at most 16
+        nb = 1
+        while nb < 16 and i + nb < hi:
+            same = True
+            for r in range(3):
+                same = same and ref0[r, i + nb] == start[r] and (
+                    math.copysign(1.0, ref0[r, i + nb]) == math.copysign(1.0, start[r]))
+            if not same:
+                break
+            nb += 1
+        for b in range(nb):
+            S[0, b] = robot0[0, i + b]
+            S[1, b] = robot0[1, i + b]
+            S[2, b] = robot0[2, i + b]
+            S[3, b] = robot0[3, i + b]
+            S[4, b] = robot0[4, i + b]
+            S[5, b] = robot0[5, i + b]
+            S[6, b] = robot0[6, i + b]
+            PB[0, b] = P[0, i + b]
+            PB[1, b] = P[1, i + b]
+            PB[2, b] = P[2, i + b]
+            PB[3, b] = P[3, i + b]
+            PB[4, b] = P[4, i + b]
+            PB[5, b] = P[5, i + b]
+            PB[6, b] = P[6, i + b]
+            PB[7, b] = P[7, i + b]
+            PB[8, b] = P[8, i + b]
+            PB[9, b] = P[9, i + b]
+            PB[10, b] = P[10, i + b]
+            PB[11, b] = P[11, i + b]
+            PB[12, b] = P[12, i + b]
+            PB[13, b] = P[13, i + b]
+            PB[14, b] = P[14, i + b]
+            PB[15, b] = P[15, i + b]
+            PB[16, b] = P[16, i + b]
+            PB[17, b] = P[17, i + b]
+            PB[18, b] = P[18, i + b]
+            PB[19, b] = P[19, i + b]
+            PB[20, b] = P[20, i + b]
+            PB[21, b] = P[21, i + b]
+            PB[22, b] = P[22, i + b]
+            PB[23, b] = P[23, i + b]
+            PB[24, b] = P[24, i + b]
+            PB[25, b] = P[25, i + b]
+            QB[0, b] = Q[0, i + b]
+            QB[1, b] = Q[1, i + b]
+            QB[2, b] = Q[2, i + b]
+            QB[3, b] = Q[3, i + b]
+            QB[4, b] = Q[4, i + b]
+            LIM[b] = limit[i + b]
+            alive[b] = True
+            peak[b] = 0.0
+            peak_cmd[b] = 0.0
         for step in range(n_steps + 1):
             for j in range(1 if step == n_steps else n_stages):
                 if j == 0:
-                    z0 = s0
-                    z1 = s1
-                    z2 = s2
-                    z3 = s3
-                    z4 = s4
-                    z5 = s5
-                    z6 = s6
+                    for b in range(nb):
+                        Z[0, b] = S[0, b]
+                        Z[1, b] = S[1, b]
+                        Z[2, b] = S[2, b]
+                        Z[3, b] = S[3, b]
+                        Z[4, b] = S[4, b]
+                        Z[5, b] = S[5, b]
+                        Z[6, b] = S[6, b]
                 else:
-                    d0 = 0.0
-                    d1 = 0.0
-                    d2 = 0.0
-                    d3 = 0.0
-                    d4 = 0.0
-                    d5 = 0.0
-                    d6 = 0.0
+                    for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
                     for c in range(nonzero[j, 0]):
                         l = nonzero[j, 1 + c]
                         a = hA[j, l]
-                        d0 += a * K[l, 0]
-                        d1 += a * K[l, 1]
-                        d2 += a * K[l, 2]
-                        d3 += a * K[l, 3]
-                        d4 += a * K[l, 4]
-                        d5 += a * K[l, 5]
-                        d6 += a * K[l, 6]
-                    z0 = s0 + d0
-                    z1 = s1 + d1
-                    z2 = s2 + d2
-                    z3 = s3 + d3
-                    z4 = s4 + d4
-                    z5 = s5 + d5
-                    z6 = s6 + d6
+                        for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+                    for b in range(nb):
+                        Z[0, b] = S[0, b] + D[0, b]
+                        Z[1, b] = S[1, b] + D[1, b]
+                        Z[2, b] = S[2, b] + D[2, b]
+                        Z[3, b] = S[3, b] + D[3, b]
+                        Z[4, b] = S[4, b] + D[4, b]
+                        Z[5, b] = S[5, b] + D[5, b]
+                        Z[6, b] = S[6, b] + D[6, b]
+                for b in range(nb):
+                    CS[0, b] = math.cos(Z[2, b])
+                    CS[1, b] = math.sin(Z[2, b])
+                x_r = table[step, j, 0]
+                y_r = table[step, j, 1]
+                phi_r = table[step, j, 2]
+                cos_phi_r = table[step, j, 3]
+                sin_phi_r = table[step, j, 4]
                 v_r = values[step, j, 0]
                 omega_r = values[step, j, 1]
-                (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_A_math(z0, z1, z2, z3, z4, table[step, j, 0], table[step, j, 1], table[step, j, 2], table[step, j, 3], table[step, j, 4], v_r, omega_r, values[step, j, 2],
-                    values[step, j, 3], *p)
-                tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
-                tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
-                (v_dot, omega_dot) = nu_dot_math(z3, z4, tau_R, tau_L, *q)
-                K[j, 0] = x_dot
-                K[j, 1] = y_dot
-                K[j, 2] = phi_dot
-                K[j, 3] = v_dot
-                K[j, 4] = omega_dot
-                K[j, 5] = theta_R_dot
-                K[j, 6] = theta_L_dot
+                v_r_dot = values[step, j, 2]
+                omega_r_dot = values[step, j, 3]
+                for b in range(nb):
+                    lim = LIM[b]
+                    (x_dot, y_dot, phi_dot, theta_R_dot, theta_L_dot, u1, u2, x_e, y_e, phi_e, e4, e5, tau_R_cmd, tau_L_cmd) = kernel_stage_point_A_corrected_A_math(Z[0, b], Z[1, b], Z[2, b], CS[0, b], CS[1, b], Z[3, b], Z[4, b], x_r, y_r, phi_r, cos_phi_r, sin_phi_r, v_r, omega_r, v_r_dot, omega_r_dot,
+                        PB[0, b], PB[1, b], PB[2, b], PB[3, b], PB[4, b], PB[5, b], PB[6, b], PB[7, b], PB[8, b], PB[9, b], PB[10, b], PB[11, b], PB[12, b], PB[13, b], PB[14, b], PB[15, b], PB[16, b], PB[17, b], PB[18, b], PB[19, b], PB[20, b], PB[21, b], PB[22, b], PB[23, b], PB[24, b], PB[25, b])
+                    tau_R = min(max(tau_R_cmd, -lim), lim) if tau_R_cmd == tau_R_cmd else tau_R_cmd
+                    tau_L = min(max(tau_L_cmd, -lim), lim) if tau_L_cmd == tau_L_cmd else tau_L_cmd
+                    (v_dot, omega_dot) = nu_dot_math(Z[3, b], Z[4, b], tau_R, tau_L, QB[0, b], QB[1, b], QB[2, b], QB[3, b], QB[4, b])
+                    K[j, 0, b] = x_dot
+                    K[j, 1, b] = y_dot
+                    K[j, 2, b] = phi_dot
+                    K[j, 3, b] = v_dot
+                    K[j, 4, b] = omega_dot
+                    K[j, 5, b] = theta_R_dot
+                    K[j, 6, b] = theta_L_dot
+                    OUT[0, b] = x_dot
+                    OUT[1, b] = y_dot
+                    OUT[2, b] = phi_dot
+                    OUT[3, b] = theta_R_dot
+                    OUT[4, b] = theta_L_dot
+                    OUT[5, b] = u1
+                    OUT[6, b] = u2
+                    OUT[7, b] = x_e
+                    OUT[8, b] = y_e
+                    OUT[9, b] = phi_e
+                    OUT[10, b] = e4
+                    OUT[11, b] = e5
+                    OUT[12, b] = tau_R_cmd
+                    OUT[13, b] = tau_L_cmd
+                    OUT[14, b] = tau_R
+                    OUT[15, b] = tau_L
                 if j == 0:
-                    a, b = abs(tau_R), abs(tau_L)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak = peak if m != m else max(peak, m)
-                    a, b = abs(tau_R_cmd), abs(tau_L_cmd)
-                    m = b if a != a else (a if b != b else max(a, b))
-                    peak_cmd = peak_cmd if m != m else max(peak_cmd, m)
+                    for b in range(nb):
+                        a, e = abs(OUT[14, b]), abs(OUT[15, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak[b] = peak[b] if m != m else max(peak[b], m)
+                        a, e = abs(OUT[12, b]), abs(OUT[13, b])
+                        m = e if a != a else (a if e != e else max(a, e))
+                        peak_cmd[b] = peak_cmd[b] if m != m else max(peak_cmd[b], m)
                     if step % k == 0 and codes.shape[0]:
-                        sig[0] = z0
-                        sig[1] = z1
-                        sig[2] = z2
-                        sig[3] = z3
-                        sig[4] = z4
-                        sig[5] = z5
-                        sig[6] = z6
-                        sig[7] = table[step, j, 0]
-                        sig[8] = table[step, j, 1]
-                        sig[9] = table[step, j, 2]
-                        sig[10] = u1
-                        sig[11] = u2
-                        sig[12] = x_e
-                        sig[13] = y_e
-                        sig[14] = (phi_e + math.pi) % (2 * math.pi) - math.pi
-                        sig[15] = e4
-                        sig[16] = e5
-                        sig[17] = tau_R_cmd
-                        sig[18] = tau_L_cmd
-                        sig[19] = tau_R
-                        sig[20] = tau_L
-                        for c in range(codes.shape[0]):
-                            rec[c, i, step // k] = sig[codes[c]]
+                        for b in range(nb):
+                            sig[0] = Z[0, b]
+                            sig[1] = Z[1, b]
+                            sig[2] = Z[2, b]
+                            sig[3] = Z[3, b]
+                            sig[4] = Z[4, b]
+                            sig[5] = Z[5, b]
+                            sig[6] = Z[6, b]
+                            sig[7] = table[step, 0, 0]
+                            sig[8] = table[step, 0, 1]
+                            sig[9] = table[step, 0, 2]
+                            sig[10] = OUT[5, b]
+                            sig[11] = OUT[6, b]
+                            sig[12] = OUT[7, b]
+                            sig[13] = OUT[8, b]
+                            sig[14] = (OUT[9, b] + math.pi) % (2 * math.pi) - math.pi
+                            sig[15] = OUT[10, b]
+                            sig[16] = OUT[11, b]
+                            sig[17] = OUT[12, b]
+                            sig[18] = OUT[13, b]
+                            sig[19] = OUT[14, b]
+                            sig[20] = OUT[15, b]
+                            for c in range(codes.shape[0]):
+                                rec[c, i + b, step // k] = sig[codes[c]]
             if step == n_steps:
                 break
-            d0 = 0.0
-            d1 = 0.0
-            d2 = 0.0
-            d3 = 0.0
-            d4 = 0.0
-            d5 = 0.0
-            d6 = 0.0
+            for b in range(nb):
+                        D[0, b] = 0.0
+                        D[1, b] = 0.0
+                        D[2, b] = 0.0
+                        D[3, b] = 0.0
+                        D[4, b] = 0.0
+                        D[5, b] = 0.0
+                        D[6, b] = 0.0
             for c in range(nonzero[n_stages, 0]):
                 l = nonzero[n_stages, 1 + c]
                 a = hb[l]
-                d0 += a * K[l, 0]
-                d1 += a * K[l, 1]
-                d2 += a * K[l, 2]
-                d3 += a * K[l, 3]
-                d4 += a * K[l, 4]
-                d5 += a * K[l, 5]
-                d6 += a * K[l, 6]
-            n0 = s0 + d0
-            n1 = s1 + d1
-            n2 = s2 + d2
-            n3 = s3 + d3
-            n4 = s4 + d4
-            n5 = s5 + d5
-            n6 = s6 + d6
-            if alive:
-                ok = abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit
-                if check_ref:
-                    for r in range(3):
-                        if not abs(table[step + 1, 0, r]) <= state_limit:
-                            ok = False
-                if not ok:
-                    alive = False
-                    t_diverged[i] = step * h + h
-            if alive:
-                s0 = n0
-                s1 = n1
-                s2 = n2
-                s3 = n3
-                s4 = n4
-                s5 = n5
-                s6 = n6
-        final[0, i] = s0
-        final[1, i] = s1
-        final[2, i] = s2
-        final[3, i] = s3
-        final[4, i] = s4
-        final[5, i] = s5
-        final[6, i] = s6
-        for r in range(3):
-            final[7 + r, i] = table[n_steps, 0, r]
-        peaks[0, i] = peak
-        peaks[1, i] = peak_cmd
+                for b in range(nb):
+                            D[0, b] += a * K[l, 0, b]
+                            D[1, b] += a * K[l, 1, b]
+                            D[2, b] += a * K[l, 2, b]
+                            D[3, b] += a * K[l, 3, b]
+                            D[4, b] += a * K[l, 4, b]
+                            D[5, b] += a * K[l, 5, b]
+                            D[6, b] += a * K[l, 6, b]
+            reference_ok = True
+            if check_ref:
+                for r in range(3):
+                    if not abs(table[step + 1, 0, r]) <= state_limit:
+                        reference_ok = False
+            for b in range(nb):
+                if alive[b]:
+                    n0 = S[0, b] + D[0, b]
+                    n1 = S[1, b] + D[1, b]
+                    n2 = S[2, b] + D[2, b]
+                    n3 = S[3, b] + D[3, b]
+                    n4 = S[4, b] + D[4, b]
+                    n5 = S[5, b] + D[5, b]
+                    n6 = S[6, b] + D[6, b]
+                    if reference_ok and abs(n0) <= state_limit and abs(n1) <= state_limit and abs(n2) <= state_limit and abs(n3) <= state_limit and abs(n4) <= state_limit and abs(n5) <= state_limit and abs(n6) <= state_limit:
+                        S[0, b] = n0
+                        S[1, b] = n1
+                        S[2, b] = n2
+                        S[3, b] = n3
+                        S[4, b] = n4
+                        S[5, b] = n5
+                        S[6, b] = n6
+                    else:
+                        alive[b] = False
+                        t_diverged[i + b] = step * h + h
+        for b in range(nb):
+            final[0, i + b] = S[0, b]
+            final[1, i + b] = S[1, b]
+            final[2, i + b] = S[2, b]
+            final[3, i + b] = S[3, b]
+            final[4, i + b] = S[4, b]
+            final[5, i + b] = S[5, b]
+            final[6, i + b] = S[6, b]
+            for r in range(3):
+                final[7 + r, i + b] = table[n_steps, 0, r]
+            peaks[0, i + b] = peak[b]
+            peaks[1, i + b] = peak_cmd[b]
+        i += nb

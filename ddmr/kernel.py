@@ -3,8 +3,11 @@ with the rest of the loop's functions under the same SOURCE_HASH) compiled by Nu
 
 The kernel is plain Python in the committed module; here it is compiled in nopython mode with the
 "math" backend's functions it calls, themselves compiled, as its globals (CALLEES: kernel_stage
-is the stage with cos and sin of phi_r given, since the kernel integrates the reference pose
-once per thread and reference start, into a table, and the runs integrate the 7 robot states).  Numba's own cache
+is the stage with cos and sin of phi and phi_r given: the kernel integrates the reference pose
+once per thread and reference start, into a table, and advances blocks of runs that share it,
+their sines and cosines first, then the stage's arithmetic, which LLVM vectorises over the
+block).  error_model="numpy": a division by zero gives inf, as on the NumPy path, instead of a
+test before every division, which keeps the loops over a block from being vectorised.  Numba's own cache
 (cache=True) keeps the machine code beside the module (ddmr/__pycache__, or Numba's user-wide
 cache directory, NUMBA_CACHE_DIR, where that is not writable), keyed by the module's content:
 a regenerated module is compiled again.  Nothing else is cached, nothing is executed from a file.
@@ -90,7 +93,7 @@ def _jit(numba, function, **options):
     """numba.njit(function) with Numba's cache, or without it where Numba has no writable cache
     directory (a read-only install without NUMBA_CACHE_DIR): compiled in every process then."""
     try:
-        return numba.njit(cache=True, **options)(function)
+        return numba.njit(cache=True, error_model="numpy", **options)(function)
     except RuntimeError as error:   # "cannot cache function ...: no locator available"
         warnings.warn(f"the compiled batch is not cached: {error}", RuntimeWarning, stacklevel=3)
         return numba.njit(**options)(function)

@@ -260,3 +260,34 @@ def test_a_reference_that_leaves_the_state_limit_marks_its_run_diverged_as_on_th
     np.testing.assert_array_equal(run.t_diverged, expected.t_diverged)
     for name in batch.RECORDABLE:
         assert np.array_equal(np.isnan(run[name]), np.isnan(expected[name])), name
+
+
+@pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
+def test_a_run_gets_the_same_bits_in_any_block_of_runs(monkeypatch):
+    # more runs than a block (codegen.KERNEL_BLOCK), split over 1 and 3 threads: each run's lane
+    # in its block and the block's length change, its bits do not; one run diverges mid-block
+    n = 2 * codegen.KERNEL_BLOCK + 3
+    light = dataclasses.replace(TABLE_I, **{f: getattr(TABLE_I, f) / 30
+                                            for f in ("m_a", "m_w", "I_a", "I_m", "I_w")})
+    plants = [dataclasses.replace(TABLE_I, m_a=m) for m in np.linspace(8.0, 12.0, n)]
+    plants[codegen.KERNEL_BLOCK + 1] = light
+    controllers = [dataclasses.replace(TABLE_I, k1=k) for k in np.linspace(2.0, 4.0, n)]
+    poses = np.linspace(-0.2, 0.2, n)
+    kwargs = dict(t_final=1.0, solver=dataclasses.replace(COMPILED, tableau="RK4", step=0.01))
+    runs = []
+    for count in (1, 3):
+        monkeypatch.setattr(kernel, "threads", lambda n, count=count: count)
+        runs.append(batch.simulate_batch(plants, controllers, start=Start(pose=(poses, 0.0, 0.0)),
+                                         **kwargs))
+    assert runs[0].diverged.tolist() == [i == codegen.KERNEL_BLOCK + 1 for i in range(n)]
+    for i in (0, codegen.KERNEL_BLOCK - 1, codegen.KERNEL_BLOCK + 1, n - 1):
+        alone = batch.simulate_batch(plants[i], controllers[i],
+                                     start=Start(pose=(float(poses[i]), 0.0, 0.0)), **kwargs)
+        for run in runs:
+            for name in batch.RECORDABLE:
+                np.testing.assert_array_equal(run[name][i], alone[name][0], err_msg=(i, name))
+            np.testing.assert_array_equal(run.t_diverged[i], alone.t_diverged[0])
+            for name in alone.final:
+                np.testing.assert_array_equal(run.final[name][i], alone.final[name][0])
+            assert run.peak_abs_tau[i] == alone.peak_abs_tau[0]
+            assert run.peak_abs_tau_cmd[i] == alone.peak_abs_tau_cmd[0]
