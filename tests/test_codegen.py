@@ -153,18 +153,24 @@ def test_the_hash_covers_every_module_the_generator_imports_and_sympy():
     assert codegen.source_hash() != codegen.source_hash(("codegen",))
 
 
-def test_the_kernels_stage_is_the_stage_with_cos_and_sin_of_phi_r_given_bit_for_bit():
+def test_the_kernels_stage_is_the_stage_with_cos_and_sin_of_phi_and_phi_r_given_bit_for_bit():
     import math
     import random
     rng = random.Random(3)
     for config in codegen.configurations():
         stage = getattr(generated, codegen.function_name("stage", config, "math"))
         given = getattr(generated, codegen.function_name("kernel_stage", config, "math"))
-        n = len(inspect.signature(stage).parameters)
-        assert len(inspect.signature(given).parameters) == n + 2
-        at = list(inspect.signature(stage).parameters).index("phi_r") + 1
+        names = list(inspect.signature(stage).parameters)
+        expected = names[:]
+        for angle in ("phi_r", "phi"):
+            at = expected.index(angle) + 1
+            expected[at:at] = [f"cos_{angle}", f"sin_{angle}"]
+        assert list(inspect.signature(given).parameters) == expected, config
         for _ in range(20):
-            args = [rng.uniform(0.1, 2.0) for _ in range(n)]
-            phi_r = args[at - 1]
-            assert given(*args[:at], math.cos(phi_r), math.sin(phi_r), *args[at:]) == stage(*args), config
-        assert "phi_r)" not in inspect.getsource(given).split("\n", 1)[1], config
+            values = {name: rng.uniform(0.1, 2.0) for name in names}
+            for angle in ("phi", "phi_r"):
+                values[f"cos_{angle}"] = math.cos(values[angle])
+                values[f"sin_{angle}"] = math.sin(values[angle])
+            assert given(**values) == stage(*(values[name] for name in names)), config
+        body = inspect.getsource(given).split("\n", 1)[1]
+        assert "(phi)" not in body and "(phi_r)" not in body, config
