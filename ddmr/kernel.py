@@ -38,6 +38,8 @@ __all__ = ["compiled", "threads", "run"]
 
 #: The "math" backend's roles the kernel calls.
 CALLEES = ("kernel_stage", "nu_dot", "reference_rates")
+#: How the kernel and its callees are compiled: Numba's NumPy error model (see above).
+_OPTIONS = {"error_model": "numpy"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -59,11 +61,11 @@ def compiled(config):
     namespace = {"__name__": generated.__name__, "math": math, "numpy": numpy}
     for role in CALLEES:
         name = codegen.function_name(role, config, "math")
-        namespace[name] = _jit(numba, getattr(generated, name))
+        namespace[name] = _jit(numba, getattr(generated, name), **_OPTIONS)
     plain = getattr(generated, codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
     # the same code with the compiled callees as its globals (Numba reads them when it compiles)
     kernel = types.FunctionType(plain.__code__, namespace, plain.__name__)
-    return _jit(numba, kernel, nogil=True), None
+    return _jit(numba, kernel, nogil=True, **_OPTIONS), None
 
 
 def threads(n):
@@ -93,7 +95,7 @@ def _jit(numba, function, **options):
     """numba.njit(function) with Numba's cache, or without it where Numba has no writable cache
     directory (a read-only install without NUMBA_CACHE_DIR): compiled in every process then."""
     try:
-        return numba.njit(cache=True, error_model="numpy", **options)(function)
+        return numba.njit(cache=True, **options)(function)
     except RuntimeError as error:   # "cannot cache function ...: no locator available"
         warnings.warn(f"the compiled batch is not cached: {error}", RuntimeWarning, stacklevel=3)
         return numba.njit(**options)(function)

@@ -93,6 +93,8 @@ def test_the_kernel_is_a_numba_dispatcher_compiled_once_for_every_batch():
     arrays = [t for t in compiled.signatures[0] if isinstance(t, numba.types.Array)]
     assert arrays and all(t.mutable for t in arrays)
     assert compiled.targetoptions.get("nogil") is True
+    # no test before each division, which kept the loops over a block of runs from vectorising
+    assert compiled.targetoptions.get("error_model") == "numpy"
 
 
 @pytest.mark.slow   # compiles the kernel, or builds the loop in memory: seconds
