@@ -2,7 +2,12 @@
 with the rest of the loop's functions under the same SOURCE_HASH) compiled by Numba.
 
 The kernel is plain Python in the committed module; here it is compiled in nopython mode with the
-"math" backend's functions it calls, themselves compiled, as its globals.  Numba's own cache
+"math" backend's functions it calls, themselves compiled, as its globals (CALLEES: kernel_stage
+is the stage with cos and sin of phi and phi_r given: the kernel integrates the reference pose
+once per thread and reference start, into a table, and advances blocks of runs that share it,
+their sines and cosines first, then the stage's arithmetic, which LLVM vectorises over the
+block).  error_model="numpy": a division by zero gives inf, as on the NumPy path, instead of a
+test before every division, which keeps the loops over a block from being vectorised.  Numba's own cache
 (cache=True) keeps the machine code beside the module (ddmr/__pycache__, or Numba's user-wide
 cache directory, NUMBA_CACHE_DIR, where that is not writable), keyed by the module's content:
 a regenerated module is compiled again.  Nothing else is cached, nothing is executed from a file.
@@ -32,7 +37,9 @@ from . import codegen
 __all__ = ["compiled", "threads", "run"]
 
 #: The "math" backend's roles the kernel calls.
-CALLEES = ("stage", "nu_dot", "reference_rates")
+CALLEES = ("kernel_stage", "nu_dot", "reference_rates")
+#: How the kernel and its callees are compiled: Numba's NumPy error model (see above).
+_OPTIONS = {"error_model": "numpy"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -54,11 +61,11 @@ def compiled(config):
     namespace = {"__name__": generated.__name__, "math": math, "numpy": numpy}
     for role in CALLEES:
         name = codegen.function_name(role, config, "math")
-        namespace[name] = _jit(numba, getattr(generated, name))
+        namespace[name] = _jit(numba, getattr(generated, name), **_OPTIONS)
     plain = getattr(generated, codegen.function_name("kernel", config, codegen.KERNEL_BACKEND))
     # the same code with the compiled callees as its globals (Numba reads them when it compiles)
     kernel = types.FunctionType(plain.__code__, namespace, plain.__name__)
-    return _jit(numba, kernel, nogil=True), None
+    return _jit(numba, kernel, nogil=True, **_OPTIONS), None
 
 
 def threads(n):
