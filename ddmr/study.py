@@ -17,11 +17,12 @@ import sys
 
 import numpy as np
 
-from . import batch, metrics
+from . import batch, codegen, metrics
 from .checks import of_type, positive
 from .mjcf import GRAVITY
+from .codegen import LoopConfig
 from .scenario import Start
-from .symbols import PARAMETERS, omega, phi, tau_L, tau_R, v
+from .symbols import PARAMETERS
 
 __all__ = ["METRICS", "Keep", "Metrics", "batch_metrics"]
 
@@ -282,10 +283,10 @@ def _friction_needed(run, plant):
 
 @functools.lru_cache(maxsize=None)
 def _multipliers():
-    """lambda of (7)-(9) as a NumPy function of (phi, v, omega, tau_R, tau_L, *PARAMETERS)."""
-    from . import dynamics, numeric
-    return numeric.function_of((phi, v, omega, tau_R, tau_L, *PARAMETERS),
-                               dynamics.multipliers("A"), None, "numpy", cse=True)
+    """lambda of (7)-(9) as a NumPy function of (phi, v, omega, tau_R, tau_L, *PARAMETERS): the
+    generated one (ddmr/generated.py, or built in memory where ddmr's sources changed)."""
+    return codegen.functions(LoopConfig(plant_point="A"), "numpy",
+                             roles=("multipliers",))["multipliers"]
 
 
 class _progress:

@@ -124,10 +124,10 @@ def test_bad_input_is_named(call, error, message):
 @pytest.mark.slow
 def test_two_worker_processes_give_the_runs_of_one_process_bit_for_bit():
     distributed = pytest.importorskip("dask.distributed")
-    # friction_needed left out: each worker would build its multipliers in SymPy (seconds)
+    # every metric, friction_needed too (the multipliers come from ddmr/generated.py)
     plants, controllers, options = _inputs(12)
     options["solver"] = FixedStep(engine="compiled")
-    names = tuple(name for name in study.METRICS if name != "friction_needed")
+    names = study.METRICS
     here = study.batch_metrics(plants, controllers, keep=Keep(names, chunk=5), **options)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster, \
