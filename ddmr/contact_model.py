@@ -53,9 +53,12 @@ __all__ = ["build_model", "Robot", "SLIP_SPEED", "MAX_MUJOCO_STEPS", "ContactRun
 #: The most MuJoCo steps a Robot takes in one call (its settling, one step(), one run of
 #: open_loop or closed_loop_run, settling included), checked before it starts: about ten times the
 #: paper's 10 s run at 1 ms samples and the default timestep of 0.1 ms (a step costs about 10 us
-#: with MuJoCo's friction, 0.2 ms with ddmr's Coulomb friction: minutes, not a hang; a tiny
+#: with MuJoCo's friction, 0.03-0.2 ms with ddmr's Coulomb friction, compiled or not: minutes, not a hang; a tiny
 #: timestep would otherwise make the settling alone take hours).
 MAX_MUJOCO_STEPS = 10**6
+#: MuJoCo's warnings of an unstable simulation: (name, index into MjData.warning).
+_UNSTABLE = tuple((name, int(getattr(mujoco.mjtWarning, f"mjWARN_{name}")))
+                  for name in ("BADCTRL", "BADQACC", "BADQVEL", "BADQPOS"))
 
 
 def _mujoco_steps(duration, settings, what):
@@ -173,8 +176,7 @@ class Robot:
                 self._coulomb.step()
         elif n > 0:
             mujoco.mj_step(self.model, self.data, n)
-        bad = [w for w in ("BADCTRL", "BADQACC", "BADQVEL", "BADQPOS")
-               if self.data.warning[getattr(mujoco.mjtWarning, f"mjWARN_{w}")].number]
+        bad = [name for name, index in _UNSTABLE if self.data.warning[index].number]
         if bad:  # MuJoCo would reset the state and carry on
             raise SimulationError(f"MuJoCo reported an unstable simulation ({', '.join(bad)}) "
                                   f"in the {n} steps from t = {start:.6g} s")
