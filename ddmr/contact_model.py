@@ -53,8 +53,8 @@ __all__ = ["build_model", "Robot", "SLIP_SPEED", "MAX_MUJOCO_STEPS", "ContactRun
 #: The most MuJoCo steps a Robot takes in one call (its settling, one step(), one run of
 #: open_loop or closed_loop_run, settling included), checked before it starts: about ten times the
 #: paper's 10 s run at 1 ms samples and the default timestep of 0.1 ms (a step costs about 10 us
-#: with MuJoCo's friction, 0.03-0.2 ms with ddmr's Coulomb friction, compiled or not: minutes, not a hang; a tiny
-#: timestep would otherwise make the settling alone take hours).
+#: with MuJoCo's friction, 0.03-0.2 ms with ddmr's Coulomb friction, compiled or not: minutes,
+#: not a hang; a tiny timestep would otherwise make the settling alone take hours).
 MAX_MUJOCO_STEPS = 10**6
 #: MuJoCo's warnings of an unstable simulation: (name, index into MjData.warning).
 _UNSTABLE = tuple((name, int(getattr(mujoco.mjtWarning, f"mjWARN_{name}")))
