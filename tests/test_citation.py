@@ -113,7 +113,8 @@ def _linked(text):
 
 
 def _changelog_ids(text, what):
-    section = text.split("\n## [", 2)[1]
+    # the newest release's section: the first with a version (an "Unreleased" one may lead)
+    section = next(s for s in text.split("\n## [")[1:] if s[:1].isdigit())
     line = re.search(rf"^- Errata {what} since 0\.1\.0: (.*)$", section, re.MULTILINE)
     assert line, f"the newest release has no line '- Errata {what} since 0.1.0: ...'"
     return re.findall(r"\bE\d+\b", line.group(1))
