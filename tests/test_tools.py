@@ -18,28 +18,70 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 def _runner(*args, cwd=ROOT):
+    """The real command line, in a fresh interpreter: its exit status, its stdout and stderr."""
     return subprocess.run([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), *map(str, args)],
                           capture_output=True, text=True, cwd=cwd, timeout=120)
 
 
+def _load_runner():
+    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
+    runner = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(runner)
+    return runner
+
+
+@contextlib.contextmanager
+def _signals_kept():
+    """The runner sets SIGTERM's and SIGHUP's handlers (and nbclient SIGINT's): run in this
+    process, they are put back after it, so that this pytest worker keeps its own."""
+    saved = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler)
+
+
+def _main(capfd, *args):
+    """tools/run_notebooks.py's main(args) in this process, as the interpreter would end it:
+    (exit status, stdout, stderr), a sys.exit(message)'s message on stderr with status 1.
+    capfd reads file descriptors 1 and 2, so a kernel that wrote to the runner's terminal would
+    show in them as it would in a fresh process's; any other exception fails the test with its
+    traceback.  In process, not a fresh interpreter: nbformat and nbclient are imported once
+    (about 1.7 s each time otherwise); the tests that are about the process (a signal's exit
+    status, the command line) use _runner."""
+    runner = _load_runner()
+    capfd.readouterr()
+    status = 0
+    with _signals_kept():
+        try:
+            runner.main([str(a) for a in args])
+        except SystemExit as stop:
+            status = stop.code if isinstance(stop.code, int) or stop.code is None else 1
+            if isinstance(stop.code, str):
+                sys.stderr.write(stop.code + "\n")
+    out, err = capfd.readouterr()
+    return subprocess.CompletedProcess(["tools/run_notebooks.py", *map(str, args)], status or 0, out, err)
+
+
 @pytest.mark.slow
-def test_runner_names_a_missing_or_broken_file(tmp_path):
-    missing = _runner(tmp_path / "nope.ipynb")
+def test_runner_names_a_missing_or_broken_file(tmp_path, capfd):
+    missing = _main(capfd, tmp_path / "nope.ipynb")
     assert missing.returncode != 0 and "nope.ipynb" in missing.stderr and "Traceback" not in missing.stderr
     broken = tmp_path / "broken.ipynb"
     broken.write_text("{not json")
-    result = _runner(broken)
+    result = _main(capfd, broken)
     assert result.returncode != 0 and "broken.ipynb" in result.stderr and "Traceback" not in result.stderr
 
 
 @pytest.mark.slow
-def test_runner_names_the_notebook_whose_cell_fails_and_keeps_it(tmp_path):
+def test_runner_names_the_notebook_whose_cell_fails_and_keeps_it(tmp_path, capfd):
     import nbformat
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("assert 1 == 2, 'planted'")])
     path = tmp_path / "failing.ipynb"
     nbformat.write(nb, path)
     before = path.read_bytes()
-    result = _runner(path)
+    result = _main(capfd, path)
     assert result.returncode != 0 and "failing.ipynb" in result.stderr and "planted" in result.stderr
     assert path.read_bytes() == before
 
@@ -53,9 +95,7 @@ def test_build_folder_is_ignored():
 def _run_in_process(path):
     """tools/run_notebooks.py's main() on path, in this process (its imports take seconds): the
     message it exits with; any other exception fails the test with its traceback."""
-    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
+    runner = _load_runner()
     with pytest.raises(SystemExit) as exit:
         runner.main([str(path)])
     return str(exit.value.code)
@@ -199,12 +239,12 @@ def _leftovers(*folders):
 
 
 @pytest.mark.slow
-def test_runner_writes_through_a_symlinked_notebook(tmp_path):
+def test_runner_writes_through_a_symlinked_notebook(tmp_path, capfd):
     (tmp_path / "real").mkdir()
     target = _notebook(tmp_path / "real" / "nb.ipynb", "print(6 * 7)")
     link = tmp_path / "link.ipynb"
     link.symlink_to(pathlib.Path("real") / "nb.ipynb")
-    result = _runner(link)
+    result = _main(capfd, link)
     assert result.returncode == 0, result.stderr
     assert link.is_symlink() and link.resolve() == target.resolve()
     import nbformat
@@ -213,12 +253,12 @@ def test_runner_writes_through_a_symlinked_notebook(tmp_path):
 
 
 @pytest.mark.slow
-def test_runner_names_a_kernel_that_dies_and_keeps_the_notebook(tmp_path):
+def test_runner_names_a_kernel_that_dies_and_keeps_the_notebook(tmp_path, capfd):
     path = _notebook(tmp_path / "dies.ipynb", "x = 1",
                      "import os, sys\nprint('last words', file=sys.__stderr__, flush=True)\nos._exit(1)",
                      "y = 2")
     before = path.read_bytes()
-    result = _runner(path)
+    result = _main(capfd, path)
     assert result.returncode == 1 and "Traceback" not in result.stderr
     assert result.stderr == (f"run_notebooks: {path}: the kernel died while running cell 2 "
                              f"(last words) (the notebook is unchanged)\n")
@@ -229,10 +269,8 @@ def test_runner_names_a_kernel_that_dies_and_keeps_the_notebook(tmp_path):
 def test_runner_bounds_a_cell_that_never_ends(tmp_path):
     path = _notebook(tmp_path / "slow.ipynb", "x = 1", "import time\ntime.sleep(60)", "y = 2")
     before = path.read_bytes()
-    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
-    runner = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(runner)
-    with pytest.raises(runner.NotebookError) as error:
+    runner = _load_runner()
+    with pytest.raises(runner.NotebookError) as error, _signals_kept():
         runner.run(path, timeout=3)
     assert str(error.value) == (f"{path}: cell 2 ran longer than 3 s, the limit for a cell "
                                 f"(the notebook is unchanged)")
@@ -242,6 +280,7 @@ def test_runner_bounds_a_cell_that_never_ends(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP])
 def test_a_killed_runner_leaves_no_temporary_and_no_kernel(tmp_path, sig):
+    # a fresh process: the signal, the runner's exit status on it and its kernel's end are the test
     pid = tmp_path / "kernel.pid"
     path = _notebook(tmp_path / "long.ipynb", f"import os, time\nopen({str(pid)!r}, 'w').write("
                      f"str(os.getpid()))\ntime.sleep(120)")
@@ -289,9 +328,16 @@ def test_a_temporary_left_by_a_killed_writer_is_ignored_by_git(name):
     (["--jobs", "2"], 2, "run_notebooks: --jobs: not an option (it takes notebooks only)"),
 ])
 def test_runner_refuses_odd_arguments(args, status, says):
-    result = _runner(*args)
-    assert result.returncode == status and "Traceback" not in result.stderr
-    assert says in (result.stdout if status == 0 else result.stderr)
+    # the real command line, in a fresh interpreter: its usage comes before the imports of
+    # nbformat, nbclient and ddmr (1.7 s), which -X importtime shows were not made
+    result = subprocess.run([sys.executable, "-X", "importtime", str(ROOT / "tools" / "run_notebooks.py"),
+                             *args], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    imported = [line.split("|")[-1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")]
+    stderr = "".join(line + "\n" for line in result.stderr.splitlines() if not line.startswith("import time:"))
+    assert result.returncode == status and "Traceback" not in stderr
+    assert says in (result.stdout if status == 0 else stderr)
+    assert not {"nbformat", "nbclient", "ddmr"} & set(imported), "imported before the usage"
 
 
 def test_interrupt_checker_refuses_arguments():

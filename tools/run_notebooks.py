@@ -11,6 +11,7 @@ temporary file beside the notebook and renamed into place, so an interrupt
 stays a link, its target rewritten.  A notebook whose cell fails, whose kernel
 dies or whose cell runs longer than TIMEOUT seconds is left as it was.
 """
+import functools
 import json
 import os
 import pathlib
@@ -19,12 +20,8 @@ import sys
 import tempfile
 import time
 
-import nbformat
-from jupyter_client.kernelspec import NoSuchKernel
-from nbclient import NotebookClient
-from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
-
-from ddmr.files import atomic_path
+# nbformat, nbclient and ddmr are imported where a notebook is read or run, not here: importing
+# them takes about 1.7 s, which a mistyped command line should not wait for to hear its usage.
 
 #: The checkout's figures/, where the notebooks it runs write (ddmr.plotting.figures_dir).
 FIGURES = pathlib.Path(__file__).resolve().parent.parent / "figures"
@@ -34,6 +31,8 @@ TIMEOUT = 600  # seconds for one cell (the slowest, extensions/07's contact runs
 
 def normalise(nb):
     """Drop what differs between runs or machines: timings, ids of kernels, versions."""
+    import nbformat
+
     nb.metadata = nbformat.from_dict({"kernelspec": KERNELSPEC, "language_info": {"name": "python"}})
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
@@ -62,6 +61,8 @@ class NotebookError(Exception):
 
 def read(path: pathlib.Path):
     """The notebook at path, valid against its schema, or NotebookError naming path."""
+    import nbformat
+
     try:
         nb = nbformat.read(path, as_version=4)
         nbformat.validate(nb)
@@ -81,30 +82,36 @@ def read(path: pathlib.Path):
                             f"metadata and cells)") from None
 
 
-class _Client(NotebookClient):
-    """nbclient's client, told apart when its own SIGINT/SIGTERM handler ends the kernel.
+@functools.cache
+def _client_class():
+    """nbclient's NotebookClient, told apart when its own SIGINT/SIGTERM handler ends the kernel
+    (a class made on first use: see the imports).
 
     While a notebook runs, nbclient answers SIGINT and SIGTERM by shutting the kernel down; the
     running cell then fails as if the kernel had died, and nbclient's second clean-up (of a
     kernel already gone) fails on an assert.  Here the clean-up runs once, and a clean-up that
     comes while a cell runs marks the run as interrupted."""
+    from nbclient import NotebookClient
 
-    interrupted = False
-    _in_cell = False
-    running = 0   # the code cell running (1..N), or that ran last
+    class Client(NotebookClient):
+        interrupted = False
+        _in_cell = False
+        running = 0   # the code cell running (1..N), or that ran last
 
-    async def async_execute_cell(self, cell, cell_index, *args, **kwargs):
-        self._in_cell = True
-        self.running = sum(c.cell_type == "code" for c in self.nb.cells[:cell_index + 1])
-        try:
-            return await super().async_execute_cell(cell, cell_index, *args, **kwargs)
-        finally:
-            self._in_cell = False
+        async def async_execute_cell(self, cell, cell_index, *args, **kwargs):
+            self._in_cell = True
+            self.running = sum(c.cell_type == "code" for c in self.nb.cells[:cell_index + 1])
+            try:
+                return await super().async_execute_cell(cell, cell_index, *args, **kwargs)
+            finally:
+                self._in_cell = False
 
-    async def _async_cleanup_kernel(self):
-        self.interrupted |= self._in_cell
-        if self.km is not None:
-            await super()._async_cleanup_kernel()
+        async def _async_cleanup_kernel(self):
+            self.interrupted |= self._in_cell
+            if self.km is not None:
+                await super()._async_cleanup_kernel()
+
+    return Client
 
 
 def _interrupt(signum, frame):
@@ -122,7 +129,7 @@ def _on_signals():
     signal.signal(signal.SIGHUP, _hang_up)
 
 
-def _execute(client: _Client, log):
+def _execute(client, log):
     """Run the notebook; the kernel's own messages (its log, a C library's output, a crash's last
     words) go to `log`, not to the terminal: what a cell prints reaches the notebook anyway."""
     try:
@@ -146,13 +153,19 @@ def run(path: pathlib.Path, timeout: int = TIMEOUT) -> float:
     the temporary file is made before the notebook runs, so that a folder that cannot be written
     is reported at once, not after the run; a failure leaves the file as it was).  A symlink is
     written through: its target is replaced, the link kept."""
+    import nbformat
+    from jupyter_client.kernelspec import NoSuchKernel
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+
+    from ddmr.files import atomic_path
+
     nb = read(path)
     writing = ran = False
     try:
         with atomic_path(path.resolve()) as tmp:
             ran = True
             start = time.perf_counter()
-            client = _Client(nb, timeout=timeout, kernel_name="python3", record_timing=False,
+            client = _client_class()(nb, timeout=timeout, kernel_name="python3", record_timing=False,
                              resources={"metadata": {"path": str(path.parent)}})
             _on_signals()
             try:
