@@ -3,8 +3,10 @@ written, `nbgrader generate_assignment`, then `nbgrader autograde` of a correct 
 marks), the released notebook unchanged (0), a wrong first step (it costs the steps built on it),
 and a wrong last step with an answer copied from ddmr (0 for those two steps only), the scores
 read from nbgrader's gradebook.  No extra flags, no activated environment."""
+import contextlib
 import pathlib
 import shutil
+import sqlite3
 import subprocess
 import sys
 
@@ -30,6 +32,15 @@ def test_nbgrader_grades_the_course(tmp_path, monkeypatch):
     folder = tmp_path / "course"
     subprocess.run([sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(folder),
                     str(DERIVATIONS / f"{name}.ipynb")], check=True, capture_output=True, timeout=1800)
+    # tools/course.py stamps the gradebook with nbgrader's migration head, read in its own process:
+    # the head the `alembic heads` command names (what nbgrader itself would have stamped)
+    from nbgrader.dbutil import _temp_alembic_ini
+
+    with _temp_alembic_ini(f"sqlite:///{folder / 'gradebook.db'}") as ini:
+        heads = subprocess.run([str(pathlib.Path(sys.executable).with_name("alembic")), "-c", ini, "heads"],
+                               check=True, capture_output=True, text=True, timeout=300).stdout
+    with contextlib.closing(sqlite3.connect(folder / "gradebook.db")) as db:
+        assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(heads.split()[0],)]
     _nbgrader("generate_assignment", name, cwd=folder)
     released = nbformat.read(folder / "release" / name / f"{name}.ipynb", 4)
     source = nbformat.read(folder / "source" / name / f"{name}.ipynb", 4)

@@ -350,23 +350,24 @@ def student_notebook(path, quiet: bool = True):
 
 def create_gradebook(path: pathlib.Path) -> None:
     """An empty nbgrader gradebook, unless there is one.  nbgrader creates a missing one by running
-    the `alembic` command by name, which fails unless the environment's bin/ is on PATH; made
-    here, with that folder put on PATH, the nbgrader commands need neither flags nor an activated
-    environment."""
+    the `alembic` command by name (`alembic heads`, for the revision to stamp it with), which fails
+    unless the environment's bin/ is on PATH and costs a fresh interpreter (about 2.3 s); made
+    here, with the head read in this process from nbgrader's own migrations, the nbgrader commands
+    need neither flags nor an activated environment."""
     if path.exists():
         return
-    import os
+    import nbgrader.api
+    from alembic.script import ScriptDirectory
+    from nbgrader.dbutil import ALEMBIC_DIR
 
-    from nbgrader.api import Gradebook
-
-    bin_dir = str(pathlib.Path(sys.executable).parent)
-    old = os.environ.get("PATH", "")
-    os.environ["PATH"] = bin_dir + os.pathsep + old
+    head = ScriptDirectory(ALEMBIC_DIR).get_current_head()
+    asked = nbgrader.api.get_alembic_version
+    nbgrader.api.get_alembic_version = lambda: head
     try:
-        with Gradebook(f"sqlite:///{path}", course_id=COURSE_ID):
+        with nbgrader.api.Gradebook(f"sqlite:///{path}", course_id=COURSE_ID):
             pass
     finally:
-        os.environ["PATH"] = old
+        nbgrader.api.get_alembic_version = asked
 
 
 def _first_line(path: pathlib.Path) -> str | None:
