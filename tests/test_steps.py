@@ -6,7 +6,9 @@ namespace; and every step with a solution region, as `make exercises` writes it 
 stub in place of the region), fails there, while with the region simply deleted it fails too.
 Layout: tools/cells.py (the parser refuses a notebook off the layout, naming the cell; tested
 below); the exercise tool itself is tested in tests/test_exercises.py."""
+import contextlib
 import importlib.util
+import io
 import pathlib
 import sys
 
@@ -234,15 +236,15 @@ def test_a_lifted_step_carries_its_explanation_with_absolute_links(tmp_path):
 
 @pytest.mark.slow
 def test_a_lifted_step_runs(tmp_path):
-    """`python -m tools.cells lift` writes a notebook that runs top to bottom in a fresh kernel."""
-    import subprocess
-
+    """`python -m tools.cells lift` writes a notebook that runs top to bottom in a fresh kernel.
+    (The lift runs in this process, its main() given the command line's arguments: the fresh
+    kernel is the test, a fresh interpreter for the lift would add 1.8 s of imports; the command
+    line itself runs in test_course's test_the_command_lines_print_no_traceback.)"""
     from nbclient import NotebookClient
 
     out = tmp_path / "reduction.ipynb"
-    subprocess.run([sys.executable, "-m", "tools.cells", "lift", "03:reduction", "--out", str(out),
-                    "--url", "https://example.org/ddmr"],
-                   cwd=ROOT, check=True, capture_output=True, timeout=300)
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert cells.main(["lift", "03:reduction", "--out", str(out), "--url", "https://example.org/ddmr"]) == 0
     nb = nbformat.read(out, as_version=4)
     assert sum(c.cell_type == "code" for c in nb.cells) == 1 + 2 * 4 + 1  # imports, 4 steps with checks, notation
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
