@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import concurrent.futures
 import dataclasses
+import functools
 import json
 import os
 import pathlib
@@ -398,11 +399,21 @@ def _step_cells(root: pathlib.Path, key: str, step_name: str) -> tuple[dict, lis
         cells.read_cells(path)
     except (OSError, cells.StructureError) as error:   # missing, not JSON, no list of cells
         raise targets.TargetError(f"its file cannot be read ({error})") from None
+    text = path.read_text()
     try:
-        step = cells.parse(path).step(step_name)
+        step = _parsed(path, text).step(step_name)
     except (cells.StructureError, KeyError) as error:
         raise targets.TargetError(str(error).strip('"')) from None
-    return json.loads(path.read_text()), [i for i in (step.index, step.checks_index) if i is not None]
+    return json.loads(text), [i for i in (step.index, step.checks_index) if i is not None]
+
+
+@functools.lru_cache(maxsize=32)
+def _parsed(path: pathlib.Path, text: str):
+    """cells.parse of the notebook at path, once per text of it: parsing (and checking) a
+    derivation takes about 50 ms, and each of a notebook's rows asks for it again (the tests
+    ask hundreds of times).  A notebook that does not parse is not kept: it raises each time."""
+    import cells
+    return cells.parse(path)
 
 
 def mutated_files(root: pathlib.Path, mutation: Mutation) -> dict:
