@@ -611,15 +611,21 @@ def test_lift_refuses_odd_arguments_and_outs(tmp_path, capsys):
 
 @pytest.mark.slow  # three fresh interpreters
 def test_the_command_lines_print_no_traceback(tmp_path):
+    # the real command lines; -X importtime shows each refuses the notebook before importing
+    # nbformat, SymPy or nbgrader (about 1.7 s each)
     (tmp_path / "not_json.ipynb").write_text("{")
-    for command in ([sys.executable, "-m", "tools.cells", "lift", str(tmp_path / "not_json.ipynb"), "x"],
-                    [sys.executable, str(ROOT / "tools" / "exercises.py"), "--out", str(tmp_path / "out"),
+    python = [sys.executable, "-X", "importtime"]
+    for command in ([*python, "-m", "tools.cells", "lift", str(tmp_path / "not_json.ipynb"), "x"],
+                    [*python, str(ROOT / "tools" / "exercises.py"), "--out", str(tmp_path / "out"),
                      str(tmp_path / "not_json.ipynb")],
-                    [sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(tmp_path / "out"),
+                    [*python, str(ROOT / "tools" / "course.py"), "--out", str(tmp_path / "out"),
                      str(tmp_path / "not_json.ipynb")]):
         done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
-        assert done.returncode == 1 and "not JSON" in done.stderr and "Traceback" not in done.stderr, (
-            command, done.stderr)
+        imported = {line.split("|")[-1].strip() for line in done.stderr.splitlines()
+                    if line.startswith("import time:")}
+        stderr = "".join(line + "\n" for line in done.stderr.splitlines() if not line.startswith("import time:"))
+        assert done.returncode == 1 and "not JSON" in stderr and "Traceback" not in stderr, (command, stderr)
+        assert not {"nbformat", "sympy", "nbgrader"} & imported, (command, "imported before the refusal")
 
 
 @pytest.mark.slow

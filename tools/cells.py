@@ -843,13 +843,13 @@ LIFT = "python -m tools.cells lift"  # what a notebook it wrote records (mark_wr
 
 
 def _lift(args) -> int:
-    import nbformat
-
     notebook, name = find(args.notebook, args.step)
     out = args.out or pathlib.Path(f"lifted_{notebook.path.name[:2]}_{name}.ipynb")
     reason = may_not_write(out, LIFT, [notebook.path])
     if reason:
         raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
+    import nbformat  # here, after the checks: its import takes about 1.7 s
+
     lifted = mark_written(lift(notebook, name, args.url), LIFT)
     with atomic_path(out) as tmp:  # an interrupt never leaves half a notebook
         nbformat.write(lifted, tmp)

@@ -53,8 +53,6 @@ import pathlib
 import shutil
 import sys
 
-import nbformat
-
 from ddmr.files import atomic_path
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -303,6 +301,8 @@ def student_notebook(path, quiet: bool = True):
     Each graded step's solution runs as an answer cell would, its student checks are written
     from what it computed, and then they run on it: a solution that does not pass them, or that
     calls a function they forbid, stops the build (so the source gets full marks)."""
+    import nbformat  # here, not at the top: its import takes about 1.7 s, which bad input skips
+
     path = pathlib.Path(path)
     notebook = cells.parse(path)
     coursework = load_coursework()
@@ -422,6 +422,8 @@ def write(out: pathlib.Path, paths, quiet: bool = False) -> dict:
         print(f"{config}: the course's own, kept" + (f" (tools/course.py's would also set "
                                                        f"{', '.join(lacks)})" if lacks else ""))
     create_gradebook(out / "gradebook.db")
+    import nbformat
+
     reports = {}
     for path, nb, report in built:
         folder = out / "source" / path.stem

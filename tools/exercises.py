@@ -26,8 +26,6 @@ import argparse
 import pathlib
 import sys
 
-import nbformat
-
 from ddmr.files import atomic_path
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -41,6 +39,7 @@ TOOL = "tools/exercises.py"  # what a notebook it wrote records (cells.mark_writ
 
 def student_version(nb):
     """A copy of the notebook `nb` with every solution region replaced by nbgrader's stub."""
+    import nbformat
     from nbgrader.preprocessors import ClearSolutions, ClearOutput
 
     nb = nbformat.from_dict(nb)  # a copy; the preprocessors work in place
@@ -75,6 +74,8 @@ def write(paths, out: pathlib.Path) -> list[pathlib.Path]:
         reason = cells.may_not_write(target, TOOL, paths)
         if reason:
             raise ValueError(f"{reason}; nothing was written (move it away, or choose another --out)")
+    import nbformat  # here, after the checks: its import takes about 1.7 s
+
     out.mkdir(parents=True, exist_ok=True)
     for path, target in zip(paths, targets):
         nb = nbformat.read(path, as_version=4)
