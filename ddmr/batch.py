@@ -580,6 +580,20 @@ def _check_memory(n, n_out, record):
                          f"the output step, or split the runs over several calls")
 
 
+def _check_stage_memory(n_steps, n_stages, n):
+    """Refuse a compiled batch whose per-stage arrays would not fit in memory_limit(): the
+    reference's values at every stage's time (4 numbers) and each thread's table of the reference
+    pose (ddmr.kernel: 5 numbers a stage), which grow with the steps, not with the runs."""
+    from .kernel import threads
+    need = 8 * (n_steps + 1) * n_stages * (len(REFERENCE_VALUES) + 5 * threads(n))
+    limit = memory_limit()
+    if limit is not None and need > limit:
+        raise ValueError(f"{n_steps} steps of {n_stages} stages need about {need / 2**30:.3g} GiB "
+                         f"for the reference's values and the compiled kernel's tables, more than "
+                         f"the limit of {limit / 2**30:.3g} GiB (half this machine's memory); "
+                         f"shorten t_final, take a larger step, or split the run in time")
+
+
 def _grid(t_final, step, output_step):
     """(n_out, k, n_steps, h): n_out output steps of k integration steps of h each."""
     if t_final / output_step + 1 > MAX_OUTPUT_POINTS or t_final / step > 100 * MAX_OUTPUT_POINTS:
@@ -677,6 +691,7 @@ def _integrate_compiled(kernel, robot, ref, arguments_, reference, tableau, grid
     reference's values at every stage's time computed first (checked, as on the NumPy path)."""
     (n_steps, k, h, t_final), (A, b, c, _) = grid, tableau
     n, m = robot.shape[1], ref.shape[1]
+    _check_stage_memory(n_steps, len(b), n)
     values = np.zeros((n_steps + 1, len(b), len(REFERENCE_VALUES)))
     for i in range(n_steps):
         t = i * h

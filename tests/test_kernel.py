@@ -139,6 +139,23 @@ def test_a_disturbance_runs_on_the_numpy_path_saying_why():
     assert run.engine == "numpy" and "disturbance" in run.settings["fallback"]
 
 
+def test_a_long_compiled_batch_is_refused_before_its_stage_arrays_are_made(monkeypatch):
+    # 5e6 steps of 12 stages: the reference's values (1.8 GiB) and a table per thread (2.2 GiB
+    # each) grow with the steps, not the runs; the recorded signals' check does not see them
+    calls, check_reference = [], batch.check_reference
+
+    def counted(*args):   # were the check missing, fail once the stage arrays are being filled
+        calls.append(1)
+        if len(calls) > 10**4:   # (the step limit reads the reference at the 1001 output times)
+            raise AssertionError("the compiled batch began to fill its stage arrays")
+        return check_reference(*args)
+    monkeypatch.setattr(batch, "check_reference", counted)
+    monkeypatch.setattr(batch, "memory_limit", lambda: 2**30)
+    with pytest.raises(ValueError, match=r"^5000000 steps of 12 stages need about 4\.\d+ GiB for "
+                                         r"the reference's values and the compiled kernel's tables"):
+        batch.simulate_batch(t_final=1e5, solver=FixedStep(output_step=100.0, engine="compiled"))
+
+
 def test_the_numpy_engine_says_so_with_no_fallback():
     run = batch.simulate_batch(t_final=0.1)
     assert run.engine == "numpy" and run.settings["fallback"] is None
