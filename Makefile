@@ -26,6 +26,8 @@ python-version:
 # --compile-bytecode writes the packages' .pyc files once: without them every Python process
 # (a pytest worker, a notebook's kernel) compiles SymPy, SciPy and matplotlib from source again,
 # about 5 s each where PYTHONDONTWRITEBYTECODE is set (as on the machines this was measured on).
+# ddmr and tools/ are compiled too (the editable install writes none): ddmr/generated.py alone
+# takes 0.09 s to compile in every process; an edited module's .pyc is stale and skipped.
 UV_PIN := $(shell grep -i '^uv==' environment.txt)
 $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	@$(CHECK_PYTHON)
@@ -38,6 +40,7 @@ $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	       $(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt \
 	       && $(PY) -m pip install --quiet --disable-pip-version-check --no-deps -r environment-nodeps.txt; }
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
+	$(PY) -m compileall -q ddmr tools
 	touch $(STAMP)
 
 # Execute every notebook in place, in name order, each in a fresh kernel; they write figures/.
