@@ -571,13 +571,10 @@ def memory_limit():
 
 def _check_memory(n, n_out, record):
     """Refuse a batch whose arrays would not fit in memory_limit(), before allocating them."""
-    need = n * (8 * len(record) * (n_out + 1) + WORK_BYTES_PER_RUN)
-    limit = memory_limit()
-    if limit is not None and need > limit:
-        raise ValueError(f"{n} runs recording {len(record)} signals at {n_out + 1} output times need "
-                         f"about {need / 2**30:.3g} GiB, more than the limit of {limit / 2**30:.3g} GiB "
-                         f"(half this machine's memory); record fewer signals (record=), coarsen "
-                         f"the output step, or split the runs over several calls")
+    _refuse_beyond_memory(n * (8 * len(record) * (n_out + 1) + WORK_BYTES_PER_RUN),
+                          f"{n} runs recording {len(record)} signals at {n_out + 1} output times",
+                          "record fewer signals (record=), coarsen the output step, or split the "
+                          "runs over several calls")
 
 
 def _check_stage_memory(n_steps, n_stages, n):
@@ -585,13 +582,18 @@ def _check_stage_memory(n_steps, n_stages, n):
     reference's values at every stage's time (4 numbers) and each thread's table of the reference
     pose (ddmr.kernel: 5 numbers a stage), which grow with the steps, not with the runs."""
     from .kernel import threads
-    need = 8 * (n_steps + 1) * n_stages * (len(REFERENCE_VALUES) + 5 * threads(n))
+    _refuse_beyond_memory(8 * (n_steps + 1) * n_stages * (len(REFERENCE_VALUES) + 5 * threads(n)),
+                          f"{n_steps} steps of {n_stages} stages (the reference's values and the "
+                          f"compiled kernel's tables)",
+                          "shorten t_final, take a larger step, or split the run in time")
+
+
+def _refuse_beyond_memory(need, what, remedy):
+    """ValueError if `what` needs more than memory_limit() bytes, saying how to need less."""
     limit = memory_limit()
     if limit is not None and need > limit:
-        raise ValueError(f"{n_steps} steps of {n_stages} stages need about {need / 2**30:.3g} GiB "
-                         f"for the reference's values and the compiled kernel's tables, more than "
-                         f"the limit of {limit / 2**30:.3g} GiB (half this machine's memory); "
-                         f"shorten t_final, take a larger step, or split the run in time")
+        raise ValueError(f"{what} need about {need / 2**30:.3g} GiB, more than the limit of "
+                         f"{limit / 2**30:.3g} GiB (half this machine's memory); {remedy}")
 
 
 def _grid(t_final, step, output_step):

@@ -26,7 +26,7 @@ from .checks import choice, real
 from .codegen import BACKENDS, LoopConfig, stage_arguments
 from .layout import LAW, STAGE
 from .parameters import robot_parameters
-from .symbols import GAINS, PARAMETERS, omega, phi, substitutions, t as time, tau_L, tau_R, v
+from .symbols import GAINS, PARAMETERS, omega, substitutions, t as time, v
 
 __all__ = ["LoopFunctions", "MAX_WHEEL_CONDITION", "loop_functions", "parameter_values",
            "control_law", "controller", "NumericModel", "numeric_model", "plant_rates",

@@ -151,8 +151,8 @@ def test_a_long_compiled_batch_is_refused_before_its_stage_arrays_are_made(monke
         return check_reference(*args)
     monkeypatch.setattr(batch, "check_reference", counted)
     monkeypatch.setattr(batch, "memory_limit", lambda: 2**30)
-    with pytest.raises(ValueError, match=r"^5000000 steps of 12 stages need about 4\.\d+ GiB for "
-                                         r"the reference's values and the compiled kernel's tables"):
+    with pytest.raises(ValueError, match=r"^5000000 steps of 12 stages \(the reference's values and "
+                                         r"the compiled kernel's tables\) need about 4\.\d+ GiB, more"):
         batch.simulate_batch(t_final=1e5, solver=FixedStep(output_step=100.0, engine="compiled"))
 
 
