@@ -380,6 +380,8 @@ def bounds(expression, low, high, pieces=BOUND_PIECES):
     >>> bounds(parse_expression("2"), 0, 1)
     (2.0, 2.0)
     """
+    if not expression.has(t):  # a constant has the same range on every piece: evaluate it once
+        pieces = 1
     with mpmath.workprec(60):
         start, end = _interval(sp.sympify(low)), _interval(sp.sympify(high))
         width = (end - start) / pieces

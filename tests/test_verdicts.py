@@ -33,6 +33,22 @@ def test_bounds_hold_the_range_and_are_tight(text, end):
     assert values.min() - low < 0.01 * span and high - values.max() < 0.01 * span
 
 
+def test_a_constant_is_bounded_in_one_evaluation(monkeypatch):
+    from ddmr import expressions
+
+    calls = []
+    interval = expressions._interval
+    monkeypatch.setattr(expressions, "_interval", lambda *args: calls.append(args) or interval(*args))
+    constant = parse_expression("2 + 3/7")  # 17/7: not a binary fraction, so its interval is wide
+    low, high = bounds(constant, 0, 10)
+    assert low <= 17 / 7 <= high and high - low < 1e-15
+    assert [args[0] for args in calls if len(args) == 2] == [constant]   # not one per piece
+    calls.clear()
+    ramp = parse_expression("2 + t/7")
+    bounds(ramp, 0, 10)
+    assert sum(len(args) == 2 and args[0] == ramp for args in calls) == expressions.BOUND_PIECES
+
+
 def test_bounds_of_a_pole_are_infinite():
     assert bounds(parse_expression("tan(t)"), 0, 2) == (-math.inf, math.inf)
     assert bounds(parse_expression("sqrt(t - 1)"), 0, 2) == (-math.inf, math.inf)
