@@ -16,6 +16,7 @@ import pytest
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import conftest  # noqa: E402
 from ddmr import plotting  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -192,17 +193,9 @@ def _tree(tmp_path, code):
     notebook = tmp_path / "derivations" / "01_kinematics_and_constraints.ipynb"
     nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(code)]), notebook)
     env = {k: v for k, v in os.environ.items() if k != plotting.OUTPUT_VARIABLE}
-    return subprocess.run([sys.executable, "-c", PYTEST_WITHOUT_RFC3987, "--nbval", "-p", "no:xdist", "-q",
+    return subprocess.run([*conftest.PYTEST, "--nbval", "-p", "no:xdist", "-q",
                            str(notebook)], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=300)
-
-
-#: `python -m pytest`, with rfc3987_syntax refused before nbval's import of nbformat (the root
-#: conftest.py refuses it too, but only after the plugins have loaded): its grammar, compiled as
-#: it is imported, is 1.4 s of the 2.5 s CPU a run of the tree costs, and nbformat never checks
-#: a format with it (no format_checker), so the run is the same without it.
-PYTEST_WITHOUT_RFC3987 = ("import sys; sys.modules['rfc3987_syntax'] = None; import pytest; "
-                          "sys.exit(pytest.main(sys.argv[1:]))")
 
 
 COPY = ("import os, shutil\nfor name in {names}:\n"

@@ -19,6 +19,7 @@ import sys
 import numpy as np
 import pytest
 
+import conftest
 from ddmr import layout
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -104,8 +105,6 @@ def test_the_start_up_file_of_the_test_run_perturbs_a_kernel_and_only_it(tmp_pat
     import nbformat
     from nbclient import NotebookClient
 
-    import conftest
-
     def probe():
         nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
             "from ddmr import layout\nprint(layout.perturbed((0.0,)) != (0.0,))")])
@@ -122,7 +121,7 @@ def test_the_start_up_file_of_the_test_run_perturbs_a_kernel_and_only_it(tmp_pat
 @pytest.mark.parametrize("notebook", SENSITIVE)
 def test_printed_text_survives_a_perturbed_start(notebook, tmp_path):
     env = dict(os.environ, DDMR_FIGURES_DIR=str(tmp_path))
-    result = subprocess.run([sys.executable, "-m", "pytest", "--nbval", "-q", "-p", "no:xdist",
+    result = subprocess.run([*conftest.PYTEST, "--nbval", "-q", "-p", "no:xdist",
                              "-p", "no:cacheprovider", "--perturb", str(SIZE), notebook], cwd=ROOT,
                             env=env, capture_output=True, text=True)
     assert result.returncode == 0, (
