@@ -80,7 +80,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '6680c006c565f231233fb6a66e565def'
+SOURCE_HASH = 'a08738294fba05ef0a2eb75d475f70a2'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 

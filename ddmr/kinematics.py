@@ -37,16 +37,27 @@ def trig_reduce(expr):
     """expr with sin(phi)^2 replaced by 1 - cos(phi)^2, in numerator and denominator.
 
     A polynomial in sin(phi), cos(phi) has exactly one such form (linear in sin(phi)), so
-    this is a canonical form for them, and polynomial remainders are much faster than
-    trigsimp.  For a quotient it reduces numerator and denominator separately (canonical
-    when the denominator is free of phi, as everywhere in ddmr).
+    this is a canonical form for them, and far faster than trigsimp.  For a quotient it reduces
+    numerator and denominator separately (canonical when the denominator is free of phi, as
+    everywhere in ddmr).
     """
     e = sp.together(sp.expand(sp.sympify(expr).xreplace({sp.sin(phi): _SIN, sp.cos(phi): _COS})))
     num, den = sp.fraction(e)
-    unit = _SIN**2 + _COS**2 - 1
-    num, den = (sp.rem(sp.expand(part), unit, _SIN) if part.has(_SIN) else part
-                for part in (num, den))
+    num, den = (_linear_in_sin(sp.expand(part)) if part.has(_SIN) else part for part in (num, den))
     return (num / den).xreplace({_SIN: sp.sin(phi), _COS: sp.cos(phi)})
+
+
+def _linear_in_sin(polynomial):
+    """An expanded polynomial with each sin^k written sin^(k mod 2) (1 - cos^2)^(k div 2), expanded:
+    its remainder on division by sin^2 + cos^2 - 1 in sin, term by term (a third of the time of
+    sympy.rem, which first converts the whole polynomial, every symbol a generator)."""
+    terms = []
+    for term in sp.Add.make_args(polynomial):
+        coefficient, power = term.as_coeff_exponent(_SIN)
+        if power >= 2:
+            term = coefficient * _SIN ** (power % 2) * (1 - _COS**2) ** (power // 2)
+        terms.append(term)
+    return sp.expand(sp.Add(*terms))
 
 
 def tidy(expr):

@@ -98,3 +98,17 @@ def test_bad_coordinate_change():
         kin.coordinate_change("C", "D")
     with pytest.raises(ValueError, match="'X'"):
         kin.coordinate_change("X", "A")
+
+
+def test_trig_reduce_is_the_remainder_on_division_by_sin2_plus_cos2_minus_1():
+    # the remainder by sympy.rem, the form trig_reduce computed before it went term by term
+    s, c = sp.symbols("s c")
+    x_dot = sp.Function("x")(t).diff(t)
+    rng = random.Random(7)
+    for _ in range(20):
+        poly = sum(rng.randint(-3, 3) * s**rng.randint(0, 6) * c**rng.randint(0, 4)
+                   * rng.choice([1, d, L * v, x_dot, omega**2 / R]) for _ in range(6))
+        remainder = sp.expand(sp.rem(sp.expand(poly), s**2 + c**2 - 1, s))
+        reduced = kin.trig_reduce(poly.subs({s: sp.sin(phi), c: sp.cos(phi)}))
+        assert sp.expand(reduced - remainder.subs({s: sp.sin(phi), c: sp.cos(phi)})) == 0, poly
+        assert sp.degree(reduced.subs(sp.sin(phi), s), s) <= 1
