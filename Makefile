@@ -49,8 +49,11 @@ reproduce: $(STAMP)
 
 # Unit tests and every notebook under nbval (full mode), in one pytest run; notebooks are
 # spread over the cores one file per worker (--dist loadfile keeps a notebook's cells in order).
+# pytest keeps its rewritten test modules in __pycache__ (ignored by git) only where bytecode may
+# be written: with PYTHONDONTWRITEBYTECODE set, as on some machines, every worker rewrote all of
+# them again (3 s of CPU each).
 test: $(STAMP)
-	$(PY) -m pytest --nbval -q -n auto --dist loadfile
+	PYTHONDONTWRITEBYTECODE= $(PY) -m pytest --nbval -q -n auto --dist loadfile
 
 # The fast tests: tests/ without those marked slow (notebooks, every step of the derivations,
 # MuJoCo, nbgrader, a wheel build, and any test over about 0.3 s) and ddmr's doctests; 13-17 s
