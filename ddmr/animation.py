@@ -25,7 +25,7 @@ from PIL import Image
 
 from .checks import positive
 from .files import atomic_path
-from .plotting import OKABE_ITO, apply_style, figures_dir
+from .plotting import OKABE_ITO, apply_style, drop_layout_engine, figures_dir
 
 __all__ = ["WHEEL_WIDTH_RATIO", "CLOSE_UP_HALF_WIDTH", "FRAME_STEP", "PALETTE_COLORS",
            "ROBOT_COLOR", "REFERENCE_COLOR", "WHEEL_COLOR", "axle_midpoint", "robot_shapes",
@@ -115,13 +115,17 @@ class SharedPalettePillowWriter(PillowWriter):
         palette = np.array(quantized.getpalette()[: 3 * self.colors], dtype=int).reshape(-1, 3)
         # White is in every frame: make the entry nearest to it exactly white.
         palette[np.argmin(((palette - 255) ** 2).sum(axis=1))] = 255
-        # Each distinct colour (packed into one integer) is matched once, not each pixel.
+        # Each distinct colour (packed into one integer) is matched once, not each pixel; the
+        # colours present are marked in a table over all 2^24 (linear, where sorting the
+        # pixels to find them took a second), which then maps each pixel to its entry.
         packed = (frames[..., 0].astype(np.int32) << 16) | (frames[..., 1].astype(np.int32) << 8) \
             | frames[..., 2]
-        codes, pixel_colour = np.unique(packed, return_inverse=True)
+        table = np.zeros(1 << 24, dtype=np.uint8)
+        table[packed] = 1
+        codes = np.flatnonzero(table)
         colours = np.stack([codes >> 16, (codes >> 8) & 255, codes & 255], axis=1)
-        nearest = np.argmin(((colours[:, None, :] - palette[None]) ** 2).sum(axis=2), axis=1)
-        indices = nearest[pixel_colour.reshape(packed.shape)].astype(np.uint8)
+        table[codes] = np.argmin(((colours[:, None, :] - palette[None]) ** 2).sum(axis=2), axis=1)
+        indices = table[packed]
         shared = []
         for frame in indices:
             image = Image.frombytes("P", (frame.shape[1], frame.shape[0]), frame.tobytes())
@@ -191,6 +195,7 @@ def animation_figure(sim, step=FRAME_STEP, dpi=72):
     references = [_Robot(ax, sim.params, REFERENCE_COLOR, dashed=True) for ax in (whole, close)]
     clock = whole.text(0.02, 0.97, "", transform=whole.transAxes, va="top", fontsize=9)
     fig.tight_layout()
+    drop_layout_engine(fig)   # each frame then drawn once, not twice
 
     def update(k):
         i = indices[k]

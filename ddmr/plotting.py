@@ -12,7 +12,8 @@ import matplotlib.pyplot as plt
 from .files import atomic_path, file_in_the_way
 
 __all__ = ["OUTPUT_VARIABLE", "figures_dir", "OKABE_ITO", "STYLE", "REFERENCE", "ACTUAL",
-           "SECOND", "apply_style", "save_figure", "POSITION_DECIMALS", "LIMIT_DIGITS", "close"]
+           "SECOND", "apply_style", "save_figure", "drop_layout_engine", "POSITION_DECIMALS",
+           "LIMIT_DIGITS", "close"]
 
 #: The environment variable that sends every file the notebooks write to a folder of the user's
 #: choosing (make reproduce's runner and the test run set it; see figures_dir).
@@ -184,7 +185,7 @@ def _steady(fig):
     """
     if fig.get_layout_engine() is not None:
         fig.draw_without_rendering()
-        fig.set_layout_engine("none")
+    drop_layout_engine(fig)
     for ax in fig.axes:
         ax.set_position([round(v, POSITION_DECIMALS) for v in ax.get_position().bounds])
         # Autoscaled limits follow the data's last bits, and with them every tick and grid line.
@@ -192,6 +193,17 @@ def _steady(fig):
                                 (ax.yaxis, ax.get_ylim, ax.set_ylim)):
             if axis.get_scale() == "linear":
                 set_(*_round_limits(get()))
+
+
+def drop_layout_engine(fig):
+    """Take the figure's layout engine away once it has laid the figure out.
+
+    matplotlib's own way, set_layout_engine("none"), leaves a placeholder engine, and savefig
+    then draws the figure twice (a layout pass, discarded, then the drawing); with no engine it
+    draws once, the same pixels and bytes.
+    """
+    with matplotlib.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+        fig.set_layout_engine(None)   # None under these rcParams: no engine at all
 
 
 def _round_limits(limits):

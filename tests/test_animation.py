@@ -141,3 +141,16 @@ def test_shared_palette_keeps_white_exact(tmp_path):
             gif.seek(k)
             frame = gif.convert("RGB")
             assert frame.getpixel((frame.width - 1, 0)) == (255, 255, 255)
+
+
+def test_each_frame_is_drawn_once(tmp_path, monkeypatch):
+    """One Figure.draw per frame: the figure keeps no layout engine after tight_layout (a
+    placeholder engine made savefig draw every frame twice)."""
+    calls, draw = [], matplotlib.figure.Figure.draw
+
+    def counted(fig, renderer):
+        calls.append(fig)
+        return draw(fig, renderer)
+    monkeypatch.setattr(matplotlib.figure.Figure, "draw", counted)
+    animation.write_animation(_run(t_final=2.0), tmp_path / "a.gif", step=0.5)
+    assert len(calls) == 5

@@ -67,3 +67,40 @@ def test_an_interrupted_figure_write_leaves_the_old_file_whole(tmp_path, monkeyp
     assert [p.read_bytes() for p in old] == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.png", "f.svg"]   # no temporary left
     plt.close(fig)
+
+
+def _counting_draws(monkeypatch):
+    """A list that grows by one at every Figure.draw (savefig's layout pass included)."""
+    calls, draw = [], matplotlib.figure.Figure.draw
+
+    def counted(fig, renderer):
+        calls.append(fig)
+        return draw(fig, renderer)
+    monkeypatch.setattr(matplotlib.figure.Figure, "draw", counted)
+    return calls
+
+
+def _constrained_save(directory):
+    apply_style()
+    fig, ax = plt.subplots(layout="constrained")
+    ax.plot([0, 1, 2], [0, 1, 4])
+    ax.set_ylabel(r"$\tau_R$ (N m)")
+    paths = save_figure(fig, "probe", directory)
+    plt.close(fig)
+    return {p.suffix: p.read_bytes() for p in paths}
+
+
+def test_a_laid_out_figure_is_drawn_once_per_file(tmp_path, monkeypatch):
+    """The layout once, then one drawing per file: with matplotlib's placeholder engine
+    (set_layout_engine("none")) each savefig drew twice, 5 draws in all."""
+    calls = _counting_draws(monkeypatch)
+    _constrained_save(tmp_path)
+    assert len(calls) == 3
+
+
+@pytest.mark.slow
+def test_dropping_the_layout_engine_changes_no_byte(tmp_path, monkeypatch):
+    dropped = _constrained_save(tmp_path / "dropped")
+    monkeypatch.setattr(plotting, "drop_layout_engine", lambda fig: fig.set_layout_engine("none"))
+    placeholder = _constrained_save(tmp_path / "placeholder")
+    assert dropped == placeholder
