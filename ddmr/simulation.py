@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -698,6 +699,12 @@ def _held_torque_step(functions, reference, h, substeps):
 
 # --- between the grid points ------------------------------------------------------------------------
 
+#: The generated functions and arguments of each run evaluate() was given, computed once per run
+#: (a run's params and loop never change; settle_time's root finding calls evaluate thousands
+#: of times, and the arguments, checked coefficients, took half of each call).
+_RUN_FUNCTIONS = weakref.WeakKeyDictionary()
+
+
 def evaluate(sim, times):
     """States and signals of a run at any times inside it.
 
@@ -740,7 +747,9 @@ def evaluate(sim, times):
         out = {n: np.interp(times, sim.t, getattr(sim, n)) for n in STATE_NAMES + SIGNAL_NAMES}
         out["phi_e"] = wrap_angle(np.interp(times, sim.t, np.unwrap(sim.phi_e)))
         return out
-    functions = _functions(sim.params, sim.loop)
+    functions = _RUN_FUNCTIONS.get(sim)
+    if functions is None:
+        functions = _RUN_FUNCTIONS[sim] = _functions(sim.params, sim.loop)
     states = sim.solution(times)
     signals = _signals_on_grid(functions, sim.reference, times, states)
     return {**dict(zip(STATE_NAMES, states)), **dict(zip(SIGNAL_NAMES, signals))}

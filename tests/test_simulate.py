@@ -392,6 +392,20 @@ def test_tolerances_outside_the_supported_range_are_refused(rtol, atol):
         Solver(rtol=rtol, atol=atol)
 
 
+def test_evaluate_builds_a_runs_functions_once(short, monkeypatch):
+    """settle_time's root finding calls evaluate thousands of times on one run: the run's
+    functions and checked arguments are built at the first call only, and give the same values."""
+    built = []
+    functions = sim_module._functions
+    monkeypatch.setattr(sim_module, "_functions", lambda *a: built.append(a) or functions(*a))
+    run = dataclasses.replace(short)   # a run evaluate() has not seen
+    first = evaluate(run, [0.25, 0.5])
+    again = [evaluate(run, [t]) for t in (0.25, 0.5)]
+    assert len(built) == 1
+    for name in STATE_NAMES + SIGNAL_NAMES:
+        assert first[name].tolist() == [a[name][0] for a in again]
+
+
 @pytest.mark.parametrize("times", [[20.0], [-0.1], [0.5, math.nan]])
 def test_evaluate_refuses_times_outside_the_run(main, times):
     with pytest.raises(ValueError, match="times"):
