@@ -650,6 +650,7 @@ def _sampled_controller(functions, params, derivative, step):
 
     def signals(t, s, values):
         nonlocal previous
+        s = s.tolist()   # Python floats: the same arithmetic as on numpy scalars, and faster
         out = functions.scalar.stage(*arguments(s, values), *functions.arguments.stage)
         if derivative == "backward":
             x_e, y_e, phi_e = (out[i] for i in pose)
@@ -675,22 +676,25 @@ def _held_torque_step(functions, reference, h, substeps):
     plant, nu_args = functions.arguments.plant, functions.arguments.nu
     tableau = tableaus.rk4()
     in_state_order = picker(STATE_NAMES, KINEMATIC + VELOCITY + REFERENCE_POSE)
-    velocity = positions(VELOCITY)
+    velocity = picker(VELOCITY)
     heading, heading_r = INDEX["phi"], INDEX["phi_r"]
+    work = (np.empty((len(tableau[1]), len(STATE_NAMES))),)   # the stages, reused every step
 
     def advance(t, s, tau_R, tau_L):
         def f(t, blocks, rates_out):   # tableaus.step's blocks: the one state array here
             (now,), (rate,) = blocks, rates_out
             values = reference_at(reference, t, now)
-            nu = now[velocity]   # (v, omega), as the generated functions take them
-            rate[:] = in_state_order((*rates(now[heading], *nu, *plant),
+            # Python floats: the same arithmetic as on numpy scalars, three times faster
+            state = now.tolist()
+            nu = velocity(state)   # (v, omega), as the generated functions take them
+            rate[:] = in_state_order((*rates(state[heading], *nu, *plant),
                                       *nu_dot(*nu, tau_R, tau_L, *nu_args),
-                                      *ref_rates(now[heading_r], values.v_r, values.omega_r)))
+                                      *ref_rates(state[heading_r], values.v_r, values.omega_r)))
 
         try:
             with np.errstate(over="ignore", invalid="ignore"):  # checked at the next sample
                 for j in range(substeps):
-                    (s,) = tableaus.step(f, t + j * h, (s,), h, tableau)
+                    (s,) = tableaus.step(f, t + j * h, (s,), h, tableau, work)
         except (OverflowError, ValueError, ZeroDivisionError) as error:
             raise SimulationError(describe(t, s, f"the model could not be evaluated ({error})")) from None
         return s
