@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import warnings
+import weakref
 
 import numpy as np
 
@@ -148,9 +149,18 @@ def run_readings(names=None, params=TABLE_I, reference=paper_reference, t_final=
 TOLERANCE_RANGE = (1e-3, 5e-2)
 
 
+#: Settling times found so far, per run and tolerance: the verdicts bisect on the tolerance for
+#: every quote of a run, from the same ends, and half of their settle_time calls (each a root
+#: search over the dense output) repeated an earlier one.
+_SETTLED = weakref.WeakKeyDictionary()
+
+
 def _settle(sim, tol):
-    time = settle_time(sim, tol, tol)
-    return math.inf if time is None else time
+    known = _SETTLED.setdefault(sim, {})
+    if tol not in known:
+        time = settle_time(sim, tol, tol)
+        known[tol] = math.inf if time is None else time
+    return known[tol]
 
 
 def tolerances_for_time(sim, time, within):

@@ -54,6 +54,20 @@ def main():
     return simulate()
 
 
+def test_a_runs_settling_time_is_searched_once_per_tolerance(monkeypatch):
+    """The verdicts bisect on the tolerance from the same ends for every quote: each (run,
+    tolerance) is searched once, and the repeat gives the same time."""
+    searched = []
+    search = rp.settle_time
+    monkeypatch.setattr(rp, "settle_time", lambda *a: searched.append(a) or search(*a))
+    run = simulate(t_final=3.0)
+    first = rp.tolerances_for_time(run, 1.8, 0.05)
+    calls = len(searched)
+    assert rp.tolerances_for_time(run, 1.8, 0.05) == first and len(searched) == calls
+    assert len({a[1] for a in searched}) == calls   # none searched twice in the first call
+    assert rp.settling_curve(run, [0.02]).tolist() == [search(run, 0.02, 0.02)]
+
+
 def test_tolerance_interval_brackets_the_time(main):
     low, high = rp.tolerances_for_time(main, 1.8, 0.05)
     inside = [rp.settling_curve(main, [low * 1.01, math.sqrt(low * high), high * 0.99])]
