@@ -108,22 +108,25 @@ class SharedPalettePillowWriter(PillowWriter):
         self.colors, self.sample_every = colors, sample_every
 
     def finish(self):
-        frames = np.stack([np.asarray(frame.convert("RGB")) for frame in self._frames])
-        montage = Image.fromarray(np.concatenate(list(frames[:: self.sample_every]) + [frames[-1]]))
+        # The frames as matplotlib gives them (RGBA); the alpha is dropped where a colour is read.
+        frames = np.stack([np.asarray(frame if frame.mode == "RGBA" else frame.convert("RGBA"))
+                           for frame in self._frames])
+        rgb = frames[..., :3]
+        montage = Image.fromarray(np.concatenate(list(rgb[:: self.sample_every]) + [rgb[-1]]))
         quantized = montage.quantize(colors=self.colors, method=Image.Quantize.MEDIANCUT,
                                      dither=Image.Dither.NONE)
         palette = np.array(quantized.getpalette()[: 3 * self.colors], dtype=int).reshape(-1, 3)
         # White is in every frame: make the entry nearest to it exactly white.
         palette[np.argmin(((palette - 255) ** 2).sum(axis=1))] = 255
-        # Each distinct colour (packed into one integer) is matched once, not each pixel; the
-        # colours present are marked in a table over all 2^24 (linear, where sorting the
-        # pixels to find them took a second), which then maps each pixel to its entry.
-        packed = (frames[..., 0].astype(np.int32) << 16) | (frames[..., 1].astype(np.int32) << 8) \
-            | frames[..., 2]
+        # Each distinct colour (its RGBA bytes read as one little-endian integer, the alpha
+        # masked off) is matched once, not each pixel; the colours present are marked in a table
+        # over all 2^24 (linear, where sorting the pixels to find them took a second), which
+        # then maps each pixel to its entry.
+        packed = frames.view("<u4")[..., 0] & 0xFFFFFF
         table = np.zeros(1 << 24, dtype=np.uint8)
         table[packed] = 1
         codes = np.flatnonzero(table)
-        colours = np.stack([codes >> 16, (codes >> 8) & 255, codes & 255], axis=1)
+        colours = np.stack([codes & 255, (codes >> 8) & 255, codes >> 16], axis=1)
         table[codes] = np.argmin(((colours[:, None, :] - palette[None]) ** 2).sum(axis=2), axis=1)
         indices = table[packed]
         shared = []
