@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -649,6 +650,7 @@ def _sampled_controller(functions, params, derivative, step):
 
     def signals(t, s, values):
         nonlocal previous
+        s = s.tolist()   # Python floats: the same arithmetic as on numpy scalars, and faster
         out = functions.scalar.stage(*arguments(s, values), *functions.arguments.stage)
         if derivative == "backward":
             x_e, y_e, phi_e = (out[i] for i in pose)
@@ -674,22 +676,25 @@ def _held_torque_step(functions, reference, h, substeps):
     plant, nu_args = functions.arguments.plant, functions.arguments.nu
     tableau = tableaus.rk4()
     in_state_order = picker(STATE_NAMES, KINEMATIC + VELOCITY + REFERENCE_POSE)
-    velocity = positions(VELOCITY)
+    velocity = picker(VELOCITY)
     heading, heading_r = INDEX["phi"], INDEX["phi_r"]
+    work = (np.empty((len(tableau[1]), len(STATE_NAMES))),)   # the stages, reused every step
 
     def advance(t, s, tau_R, tau_L):
         def f(t, blocks, rates_out):   # tableaus.step's blocks: the one state array here
             (now,), (rate,) = blocks, rates_out
             values = reference_at(reference, t, now)
-            nu = now[velocity]   # (v, omega), as the generated functions take them
-            rate[:] = in_state_order((*rates(now[heading], *nu, *plant),
+            # Python floats: the same arithmetic as on numpy scalars, three times faster
+            state = now.tolist()
+            nu = velocity(state)   # (v, omega), as the generated functions take them
+            rate[:] = in_state_order((*rates(state[heading], *nu, *plant),
                                       *nu_dot(*nu, tau_R, tau_L, *nu_args),
-                                      *ref_rates(now[heading_r], values.v_r, values.omega_r)))
+                                      *ref_rates(state[heading_r], values.v_r, values.omega_r)))
 
         try:
             with np.errstate(over="ignore", invalid="ignore"):  # checked at the next sample
                 for j in range(substeps):
-                    (s,) = tableaus.step(f, t + j * h, (s,), h, tableau)
+                    (s,) = tableaus.step(f, t + j * h, (s,), h, tableau, work)
         except (OverflowError, ValueError, ZeroDivisionError) as error:
             raise SimulationError(describe(t, s, f"the model could not be evaluated ({error})")) from None
         return s
@@ -697,6 +702,12 @@ def _held_torque_step(functions, reference, h, substeps):
 
 
 # --- between the grid points ------------------------------------------------------------------------
+
+#: The generated functions and arguments of each run evaluate() was given, computed once per run
+#: (a run's params and loop never change; settle_time's root finding calls evaluate thousands
+#: of times, and the arguments, checked coefficients, took half of each call).
+_RUN_FUNCTIONS = weakref.WeakKeyDictionary()
+
 
 def evaluate(sim, times):
     """States and signals of a run at any times inside it.
@@ -740,7 +751,9 @@ def evaluate(sim, times):
         out = {n: np.interp(times, sim.t, getattr(sim, n)) for n in STATE_NAMES + SIGNAL_NAMES}
         out["phi_e"] = wrap_angle(np.interp(times, sim.t, np.unwrap(sim.phi_e)))
         return out
-    functions = _functions(sim.params, sim.loop)
+    functions = _RUN_FUNCTIONS.get(sim)
+    if functions is None:
+        functions = _RUN_FUNCTIONS[sim] = _functions(sim.params, sim.loop)
     states = sim.solution(times)
     signals = _signals_on_grid(functions, sim.reference, times, states)
     return {**dict(zip(STATE_NAMES, states)), **dict(zip(SIGNAL_NAMES, signals))}
