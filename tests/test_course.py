@@ -284,13 +284,14 @@ _BUILT = {}
 
 
 def built(path, coursework):
-    """(derivation notebook, course notebook's student checks by step, course runner), built once."""
+    """(derivation notebook, course notebook's student checks by step, course runner, report,
+    each graded step's namespace after its solution), built once."""
     if path not in _BUILT:
         with contextlib.redirect_stdout(io.StringIO()):
-            nb, report, runner = course.student_notebook(path)
+            nb, report, runner, answered = course.student_notebook(path)
         by_id = {c.metadata.get("nbgrader", {}).get("grade_id"): c.source for c in nb.cells}
         student = {s.name: by_id[f"{s.name}-checks"] for s in runner.notebook.steps if s.has_solution}
-        _BUILT[path] = (runner.notebook, student, runner, report)
+        _BUILT[path] = (runner.notebook, student, runner, report, answered)
     return _BUILT[path]
 
 
@@ -303,6 +304,18 @@ def run_answer(runner, step, source, coursework):
     namespace = runner.namespace(step)
     with contextlib.redirect_stdout(io.StringIO()):
         outcome = runner.run_cell(source, namespace, f"{step.name}:answer")
+    return outcome, namespace
+
+
+def run_after_solution(runner, answered, step, source, coursework):
+    """The namespace after the step's solution and then `source` ran as one answer cell: the
+    solution's namespace is the build's (a copy: the solution is not run again); what `source`
+    calls is recorded under this cell (the solution's own calls, which the build held against
+    its checks, are not)."""
+    namespace = cells.adopt_functions(cells._copy(answered[step.name]))
+    runner.before_cell()  # the answer cell starts
+    with contextlib.redirect_stdout(io.StringIO()):
+        outcome = cells.execute(source, namespace, f"{step.name}:answer")
     return outcome, namespace
 
 
@@ -338,15 +351,15 @@ def test_every_graded_step_has_two_wrong_answers():
 @pytest.mark.slow
 @pytest.mark.parametrize("path", GRADED, ids=[p.stem for p in GRADED])
 def test_course_checks_need_the_answer_and_refuse_the_library(path, coursework):
-    notebook, student, runner, report = built(path, coursework)
+    notebook, student, runner, report, answered = built(path, coursework)
     aliases = course.import_aliases(notebook.imports)
     for step in (s for s in notebook.steps if s.has_solution):
         checks = student[step.name]
         assert course.answer_calls(ast.parse(checks), aliases) == [], f"{step.name}: a student check calls ddmr"
         assert checks.splitlines()[0] == f"# checks: {step.name}"
         # the solution, then every helper rebound to one that fails when used: the checks import their own
-        rebound = step.source + "\n" + cells.tripwires([*runner.helpers(), *course.COURSEWORK_HELPERS])
-        outcome, namespace = run_answer(runner, step, rebound, coursework)
+        rebound = cells.tripwires([*runner.helpers(), *course.COURSEWORK_HELPERS])
+        outcome, namespace = run_after_solution(runner, answered, step, rebound, coursework)
         verdict = run_checks(runner, checks, namespace, coursework)
         assert outcome.ok and verdict.ok, f"{step.name}: the checks use a rebound helper:\n{verdict.text}"
         for label, answer in (("stub", step.source.replace(solution(step), "\nraise NotImplementedError()\n")),
@@ -356,8 +369,7 @@ def test_course_checks_need_the_answer_and_refuse_the_library(path, coursework):
                 assert not run_checks(runner, checks, namespace, coursework).ok, f"{step.name}: passes {label}"
         for dotted in report[step.name]["forbidden"]:  # the solution, and then a call of what it may not call
             call = next(c for c in instructor_calls(step.checks, aliases) if c[0] == dotted)[1]
-            copied = step.source.replace(cells.END, f"_ = {call}\n{cells.END}")
-            outcome, namespace = run_answer(runner, step, copied, coursework)
+            outcome, namespace = run_after_solution(runner, answered, step, f"_ = {call}\n", coursework)
             assert outcome.ok, outcome.text
             verdict = run_checks(runner, checks, namespace, coursework)
             assert isinstance(verdict.error, AssertionError) and "derive it" in str(verdict.error), (
@@ -373,7 +385,7 @@ def instructor_calls(checks, aliases):
 @pytest.mark.slow
 @pytest.mark.parametrize("path", GRADED, ids=[p.stem for p in GRADED])
 def test_wrong_answers_are_caught(path, coursework):
-    notebook, student, runner, _ = built(path, coursework)
+    notebook, student, runner, _, _ = built(path, coursework)
     missed = []
     for (key, name), cases in WRONG_ANSWERS.items():
         if key != path.name[:2]:
@@ -419,14 +431,24 @@ def test_fingerprints_agree_on_equal_values_and_not_on_others(coursework):
     assert coursework.shape_of({"p": sp.Matrix([a])}) == {"p": (1, 1)} and coursework.shape_of(a) == ()
 
 
-@pytest.mark.slow  # two fresh interpreters importing SymPy: about 6 s
-def test_fingerprints_do_not_depend_on_the_hash_seed():
+@pytest.mark.slow  # a fresh interpreter importing SymPy: about 2 s
+def test_fingerprints_do_not_depend_on_the_hash_seed(coursework):
+    """The numbers here and in a fresh interpreter whose hash seed is another (its hash of a
+    string differs from this one's, so the two seeds do differ)."""
     code = ("import sys; sys.path.insert(0, sys.argv[1]); import coursework, json, sympy as sp;"
-            "from ddmr.symbols import phi, t, x, m_a; print(json.dumps([coursework.format_number(n) for n in "
-            "coursework.fingerprint({'q': sp.Matrix([x.diff(t), sp.sin(phi)]), 'm': m_a * x})]))")
-    outputs = {subprocess.run([sys.executable, "-c", code, str(ROOT / "tools")], capture_output=True, text=True,
-                              env=dict(os.environ, PYTHONHASHSEED=seed), check=True).stdout for seed in ("0", "12345")}
-    assert len(outputs) == 1 and len(json.loads(outputs.pop())) == 3
+            "from ddmr.symbols import phi, t, x, m_a; print(json.dumps([hash('ddmr'), [coursework.format_number(n) "
+            "for n in coursework.fingerprint({'q': sp.Matrix([x.diff(t), sp.sin(phi)]), 'm': m_a * x})]]))")
+    # this process's seed: 0 when hash randomization is off, else a number or a random one (never 0)
+    other = "12345" if not sys.flags.hash_randomization else "0"
+    done = subprocess.run([sys.executable, "-c", code, str(ROOT / "tools")], capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONHASHSEED=other), check=True)
+    their_hash, theirs = json.loads(done.stdout)
+    from ddmr.symbols import m_a, phi, t, x
+
+    ours = [coursework.format_number(n) for n in coursework.fingerprint({"q": sp.Matrix([x.diff(t), sp.sin(phi)]),
+                                                                         "m": m_a * x})]
+    assert their_hash != hash("ddmr"), f"the fresh interpreter (PYTHONHASHSEED={other}) has this one's seed"
+    assert theirs == ours and len(ours) == 3
 
 
 def test_answer_called_sees_the_previous_cell_only(coursework):

@@ -43,10 +43,12 @@ def test_steps_lift_and_exercises_need_their_solutions(path):
     runner = cells.StepRunner(notebook)
     failures = []
     # each step's cell ends by rebinding the import cell's helpers to objects that fail when
-    # used: its checks cell, which imports the helpers it uses itself, must not notice
-    rebound = "\n" + cells.tripwires(runner.helpers())
+    # used: its checks cell, which imports the helpers it uses itself, must not notice (what the
+    # step defines is kept from this run for the steps after it, without the rebinding: each
+    # step runs once)
+    rebound = cells.tripwires(runner.helpers())
     for step in notebook.steps:
-        outcome = runner.run(step, step.source + rebound)
+        outcome = runner.run(step, then=rebound)
         if not outcome.ok:
             failures.append(f"step {step.name!r} (cell {step.index}, {outcome.stage}) failed with only "
                             f"{list(runner.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")

@@ -492,29 +492,40 @@ class StepRunner:
     def defined(self, step: Step, needed_by: Step | None = None) -> dict:
         """The names a step's answer (or locked) cell defines or rebinds, run with only the steps it names."""
         if step.name not in self._outputs:
-            namespace = self.namespace(step)
-            before, snapshot = dict(namespace), _copy(namespace)  # snapshot: to see in-place changes
-            outcome = self.run_cell(step.source, namespace, f"{self.notebook.path.name}:{step.name}")
+            outcome = self.run_own(step, self.namespace(step))
             if not outcome.ok:
                 who = f", needed by {needed_by.name!r}," if needed_by is not None else ""
                 raise RuntimeError(f"step {step.name!r}{who} failed when run "
                                    f"with {list(self.prerequisites(step)) or 'the import cell'}:\n{outcome.text}")
-            self._outputs[step.name] = {
-                k: v for k, v in namespace.items()
-                if k not in before or before[k] is not v or _changed_in_place(snapshot[k], v)}
         return self._outputs[step.name]
 
+    def run_own(self, step: Step, namespace: dict) -> Outcome:
+        """Run the step's own cell in `namespace` (a fresh self.namespace(step)) and keep what it
+        defines for the steps that need it, so that they do not run it again (copies: what runs
+        in `namespace` next, its checks, cannot change them)."""
+        before, snapshot = dict(namespace), _copy(namespace)  # snapshot: to see in-place changes
+        outcome = self.run_cell(step.source, namespace, f"{self.notebook.path.name}:{step.name}")
+        if outcome.ok and step.name not in self._outputs:
+            self._outputs[step.name] = _copy({
+                k: v for k, v in namespace.items()
+                if k not in before or before[k] is not v or _changed_in_place(snapshot[k], v)})
+        return outcome
+
     def run(self, step: Step, source: str | None = None, checks: str | None = None,
-            namespace: dict | None = None) -> Outcome:
+            namespace: dict | None = None, then: str | None = None) -> Outcome:
         """Run `source` (the step's own answer by default), then `checks` (its own checks cell by
-        default), after the import cell and the steps it names.  `namespace`, if given, receives
-        what ran (to read the answer's values)."""
+        default), after the import cell and the steps it names.  `then`, if given, runs after the
+        answer as if appended to its cell (what the step itself defines is kept without it, for
+        the steps that need it).  `namespace`, if given, receives what ran (to read the answer's
+        values)."""
         try:
             names = self.namespace(step)
         except RuntimeError as error:
             return Outcome(error, str(error), "needs")
         label = f"{self.notebook.path.name}:{step.name}"
-        outcome = self.run_cell(step.source if source is None else source, names, label)
+        outcome = self.run_own(step, names) if source is None else self.run_cell(source, names, label)
+        if outcome.ok and then is not None:
+            outcome = execute(then, names, label)  # the same cell: no before_cell
         outcome.stage = "answer"
         checks = step.checks if checks is None else checks
         if outcome.ok and checks is not None:

@@ -295,8 +295,9 @@ def load_coursework():
 
 
 def student_notebook(path, quiet: bool = True):
-    """The course version of the derivation notebook at `path` (nbformat), a report per step, and
-    the StepRunner of the course notebook's steps (a test reuses it).
+    """The course version of the derivation notebook at `path` (nbformat), a report per step, the
+    StepRunner of the course notebook's steps, and each graded step's namespace just after its
+    solution ran (a test reuses the last two, so that it does not run the solutions again).
 
     Each graded step's solution runs as an answer cell would, its student checks are written
     from what it computed, and then they run on it: a solution that does not pass them, or that
@@ -312,15 +313,16 @@ def student_notebook(path, quiet: bool = True):
     aliases = import_aliases(notebook.imports)
     functions = cells.step_functions(notebook)
     nb = nbformat.read(path, as_version=4)
-    report = {}
+    report, answered = {}, {}
     for step in notebook.steps:
         if not step.has_solution:
             continue
         with contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
             namespace = runner.namespace(step)
-            outcome = runner.run_cell(step.source, namespace, f"{path.name}:{step.name}")
+            outcome = runner.run_own(step, namespace)  # kept for the steps after it: run once
             if not outcome.ok:
                 raise RuntimeError(f"{path.name}, step {step.name!r}: the solution fails:\n{outcome.text}")
+            answered[step.name] = cells._copy(namespace)
             checks, report[step.name] = student_checks(step, aliases, namespace, coursework, functions)
             unimported = cells.unimported_helpers(checks, runner.helpers(), functions)
             if unimported:
@@ -345,7 +347,7 @@ def student_notebook(path, quiet: bool = True):
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
     nb.metadata["ddmr_course"] = {"points": points}
-    return nb, report, runner
+    return nb, report, runner, answered
 
 
 def create_gradebook(path: pathlib.Path) -> None:
