@@ -2,8 +2,14 @@
 written, `nbgrader generate_assignment`, then `nbgrader autograde` of a correct submission (full
 marks), the released notebook unchanged (0), a wrong first step (it costs the steps built on it),
 and a wrong last step with an answer copied from ddmr (0 for those two steps only), the scores
-read from nbgrader's gradebook.  No extra flags, no activated environment."""
+read from nbgrader's gradebook.  No extra flags, no activated environment.
+
+tools/course.py runs in this process, its main() given the command line's arguments: nbgrader's
+handling of the course is the test (its commands run as a student's instructor runs them), and a
+fresh interpreter for the course would add about 3 s of imports; the command line itself runs
+in tests/test_course.py (`make course`, and its refusals)."""
 import contextlib
+import io
 import pathlib
 import shutil
 import sqlite3
@@ -24,21 +30,43 @@ def _nbgrader(*args, cwd):
     return done
 
 
+def write_course(folder, notebook):
+    """`tools/course.py --out folder notebook`, in this process (its coursework put back after)."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # as tools/course.py's command line does
+    if str(ROOT / "tools") not in sys.path:
+        sys.path.insert(0, str(ROOT / "tools"))
+    import course
+
+    ours = "coursework" not in sys.modules  # else a test module's, which puts it back itself
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert not course.main(["--out", str(folder), str(notebook)])
+    finally:
+        if ours and "coursework" in sys.modules:
+            sys.modules.pop("coursework").unwatch()
+
+
 @pytest.mark.slow
 def test_nbgrader_grades_the_course(tmp_path, monkeypatch):
     """generate_assignment and autograde with no extra flags; scores from nbgrader's gradebook."""
     name = "05_error_dynamics"
     monkeypatch.setenv("DDMR_FIGURES_DIR", str(tmp_path / "figures"))
     folder = tmp_path / "course"
-    subprocess.run([sys.executable, str(ROOT / "tools" / "course.py"), "--out", str(folder),
-                    str(DERIVATIONS / f"{name}.ipynb")], check=True, capture_output=True, timeout=1800)
     # tools/course.py stamps the gradebook with nbgrader's migration head, read in its own process:
-    # the head the `alembic heads` command names (what nbgrader itself would have stamped)
+    # the head the `alembic heads` command names (what nbgrader itself would have stamped).  The
+    # command reads nbgrader's migrations, not the gradebook: it runs while the course is written.
     from nbgrader.dbutil import _temp_alembic_ini
 
     with _temp_alembic_ini(f"sqlite:///{folder / 'gradebook.db'}") as ini:
-        heads = subprocess.run([str(pathlib.Path(sys.executable).with_name("alembic")), "-c", ini, "heads"],
-                               check=True, capture_output=True, text=True, timeout=300).stdout
+        alembic = subprocess.Popen([str(pathlib.Path(sys.executable).with_name("alembic")), "-c", ini, "heads"],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            write_course(folder, DERIVATIONS / f"{name}.ipynb")
+        finally:
+            heads, errors = alembic.communicate(timeout=300)
+    assert alembic.returncode == 0, f"alembic heads failed:\n{errors}"
     with contextlib.closing(sqlite3.connect(folder / "gradebook.db")) as db:
         assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(heads.split()[0],)]
     _nbgrader("generate_assignment", name, cwd=folder)
