@@ -39,7 +39,7 @@ except ImportError as error:  # the one ddmr module with an optional dependency
                       "environment.txt pins)") from error
 
 from . import checks, numeric
-from .coulomb import coulomb_forces
+from .coulomb import _solve, coulomb_forces  # noqa: F401 (cm.coulomb_forces, as extensions/07 names it)
 from .layout import (KINEMATIC, LAW_OUTPUTS, POSE, REFERENCE_POSE, SIGNAL_NAMES, STATE_NAMES,
                      TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES, SimulationError, arguments,
                      check_reference, perturbed)
@@ -91,47 +91,60 @@ class _CoulombFriction:
     reaches, where the floor points' Jacobian J (horizontal rows) is taken, so that the forces
     act on the slip the step ends with; coulomb_forces; the forces as qfrc_applied (J^T F); and
     MuJoCo's second stage.  The normal loads are those of the last step.
+
+    A run takes 10^4-10^5 steps, so the step reads MuJoCo's arrays through views taken once and
+    solves with coulomb_forces' unchecked core (its arguments are built here, right by
+    construction).
     """
 
     def __init__(self, robot):
-        m = robot.model
+        m, d = robot.model, robot.data
         self.robot = robot
         self.bodies = [int(m.body(f"wheel_{w}").id) for w in WHEELS]
         self.ahead = mujoco.MjData(m)
         self.force = np.zeros(4)       # (F_x, F_y) on each wheel, world frame (N)
         self.load = [0.0, 0.0]         # normal load of each wheel (N)
         self.constraint = np.zeros((1, m.nv))
-        self._jac, self._J = np.zeros((3, m.nv)), np.zeros((4, m.nv))
+        # mj_jac writes a wheel's 3 rows at rows 2j..2j+2: the right wheel's vertical row is
+        # overwritten by the left's, so that the first 4 rows are J (x, y of each) uncopied
+        self._jacs = np.zeros((5, m.nv))
+        self._J = self._jacs[:4]
         self._MJ, self._x = np.zeros((4, m.nv)), np.zeros((1, m.nv))
         self._down = np.array([0.0, 0.0, -robot.params.R])  # from a wheel's centre to its floor point
+        self._point = np.zeros(3)
+        self._rows = [(body, self._jacs[2 * j:2 * j + 3]) for j, body in enumerate(self.bodies)]
+        settings = robot.settings
+        self._h, self._mu, self._v2 = settings.timestep, settings.friction, float(settings.coulomb_speed) ** 2
+        self._applied, self._qvel, self._qacc_smooth = d.qfrc_applied, d.qvel, d.qacc_smooth
+        self._qpos, self._qfrc_constraint = d.qpos, d.qfrc_constraint
+        self._ahead_qpos, self._ahead_xpos = self.ahead.qpos, self.ahead.xpos
 
     def step(self):
         robot = self.robot
-        m, d, h = robot.model, robot.data, robot.settings.timestep
-        d.qfrc_applied[:] = 0.0
+        m, d, h = robot.model, robot.data, self._h
+        self._applied[:] = 0.0
         mujoco.mj_step1(m, d)
         mujoco.mj_fwdActuation(m, d)
         mujoco.mj_fwdAcceleration(m, d)
         mujoco.mj_solveM(m, d, self._x, self.constraint)
-        u = d.qvel + h * (d.qacc_smooth + self._x[0])
-        ahead = self.ahead
-        ahead.qpos[:] = d.qpos
-        mujoco.mj_integratePos(m, ahead.qpos, u, h)
+        u = self._qvel + h * (self._qacc_smooth + self._x[0])
+        ahead, point, xpos = self.ahead, self._point, self._ahead_xpos
+        self._ahead_qpos[:] = self._qpos
+        mujoco.mj_integratePos(m, self._ahead_qpos, u, h)
         mujoco.mj_kinematics(m, ahead)
         mujoco.mj_comPos(m, ahead)
-        xpos = ahead.xpos
-        for j, body in enumerate(self.bodies):
-            mujoco.mj_jac(m, ahead, self._jac, None, xpos[body] + self._down, body)
-            self._J[2 * j:2 * j + 2] = self._jac[:2]
+        for body, jac in self._rows:
+            np.add(xpos[body], self._down, out=point)
+            mujoco.mj_jac(m, ahead, jac, None, point, body)
         mujoco.mj_solveM(m, d, self._MJ, self._J)
-        mu = robot.settings.friction
-        loads = (mu * max(self.load[0], 0.0), mu * max(self.load[1], 0.0))
-        self.force = np.array(coulomb_forces(self._J @ u, h * (self._J @ self._MJ.T), loads,
-                                             robot.settings.coulomb_speed, self.force))
-        d.qfrc_applied[:] = self.force @ self._J
+        mu, load = self._mu, self.load
+        self.force = np.array(_solve(self._J @ u, h * (self._J @ self._MJ.T), mu * max(load[0], 0.0),
+                                    mu * max(load[1], 0.0), self._v2, self.force))
+        self._applied[:] = self.force @ self._J
         mujoco.mj_step2(m, d)
-        self.constraint[0] = d.qfrc_constraint
-        self.load = [n for n, _ in robot._contact_forces()]
+        self.constraint[0] = self._qfrc_constraint
+        (n_R, _), (n_L, _) = robot._contact_forces()
+        self.load = [n_R, n_L]
 
 
 class Robot:
