@@ -75,18 +75,23 @@ def _float_array(value, shape, name):
 def _newton(w0, B, k0, k2, v2, limit, start):
     """(F, the largest residual |law - F|) after Newton's method from start; the residual is
     above limit (or NaN) if 50 iterations did not converge.  Written for Numba's nopython mode as for
-    Python: lists of floats, inner functions, no builtins whose NaN rules differ (max, min, sum
-    are spelled out as Python's own: the first of equals kept, a NaN carried)."""
+    Python: tuples of floats (Numba keeps them on the stack, where lists cost an allocation
+    each), inner functions, no builtins whose NaN rules differ (max, min, sum are spelled out as
+    Python's own: the first of equals kept, a NaN carried)."""
     k = (k0, k0, k2, k2)
 
+    def row_times(i, x):
+        return B[i][0] * x[0] + B[i][1] * x[1] + B[i][2] * x[2] + B[i][3] * x[3]
+
     def times_B(x):
-        return [B[i][0] * x[0] + B[i][1] * x[1] + B[i][2] * x[2] + B[i][3] * x[3] for i in range(4)]
+        return (row_times(0, x), row_times(1, x), row_times(2, x), row_times(3, x))
 
     def evaluate(F):
         BF = times_B(F)
-        w = [w0[i] + BF[i] for i in range(4)]
+        w = (w0[0] + BF[0], w0[1] + BF[1], w0[2] + BF[2], w0[3] + BF[3])
         norm = (math.sqrt(w[0] * w[0] + w[1] * w[1] + v2), math.sqrt(w[2] * w[2] + w[3] * w[3] + v2))
-        law = [-k[i] * w[i] / norm[i // 2] for i in range(4)]
+        law = (-k[0] * w[0] / norm[0], -k[1] * w[1] / norm[0], -k[2] * w[2] / norm[1],
+               -k[3] * w[3] / norm[1])
         energy = 0.0
         for i in range(4):
             energy += F[i] * BF[i]
@@ -101,25 +106,29 @@ def _newton(w0, B, k0, k2, v2, limit, start):
                 largest = r
         return largest
 
-    F = [start[0], start[1], start[2], start[3]]
+    def system_row(row, a, b, h1, h2, r):
+        # row `row` of (I + H B) and of r: the augmented system's row
+        return ((1.0 if row == 0 else 0.0) + h1 * B[a][0] + h2 * B[b][0],
+                (1.0 if row == 1 else 0.0) + h1 * B[a][1] + h2 * B[b][1],
+                (1.0 if row == 2 else 0.0) + h1 * B[a][2] + h2 * B[b][2],
+                (1.0 if row == 3 else 0.0) + h1 * B[a][3] + h2 * B[b][3], r[row])
+
+    def wheel_rows(j, w, norm, r):
+        a, b = 2 * j, 2 * j + 1
+        c = k[a] / norm[j]
+        n2 = norm[j] * norm[j]
+        haa, hbb, hab = c * (1 - w[a] * w[a] / n2), c * (1 - w[b] * w[b] / n2), -c * w[a] * w[b] / n2
+        return system_row(a, a, b, haa, hab, r), system_row(b, a, b, hab, hbb, r)
+
+    F = (start[0], start[1], start[2], start[3])
     w, norm, law, merit = evaluate(F)
     for _ in range(50):
-        r = [law[i] - F[i] for i in range(4)]
+        r = (law[0] - F[0], law[1] - F[1], law[2] - F[2], law[3] - F[3])
         largest = largest_residual(law, F)
         if largest <= limit:
             return F, largest
         # Newton: (I + H B) dF = r, H the Hessian of the loads' term in w (2 x 2 per wheel)
-        system = []
-        for j in (0, 1):
-            a, b = 2 * j, 2 * j + 1
-            c = k[a] / norm[j]
-            n2 = norm[j] * norm[j]
-            haa, hbb, hab = c * (1 - w[a] * w[a] / n2), c * (1 - w[b] * w[b] / n2), -c * w[a] * w[b] / n2
-            for row in (a, b):
-                h1, h2 = (haa, hab) if row == a else (hab, hbb)
-                system.append([(1.0 if row == col else 0.0) + h1 * B[a][col] + h2 * B[b][col]
-                               for col in range(4)])
-        step = _solve4(system, r)
+        step = _solve4(wheel_rows(0, w, norm, r) + wheel_rows(1, w, norm, r))
         Bstep = times_B(step)
         slope = 0.0
         for i in range(4):
@@ -128,7 +137,7 @@ def _newton(w0, B, k0, k2, v2, limit, start):
         descent = 0.0 if 0.0 < slope else slope
         t = 1.0
         while True:
-            trial = [F[i] + t * step[i] for i in range(4)]
+            trial = (F[0] + t * step[0], F[1] + t * step[1], F[2] + t * step[2], F[3] + t * step[3])
             w_t, norm_t, law_t, merit_t = evaluate(trial)
             if merit_t <= merit + 1e-4 * t * descent + 1e-14 * abs(merit) or t < 1e-6:
                 break
@@ -137,24 +146,36 @@ def _newton(w0, B, k0, k2, v2, limit, start):
     return F, largest_residual(law, F)
 
 
-def _solve4(a, b):
-    """x with a x = b, a 4 x 4 (Gaussian elimination with partial pivoting, plain floats)."""
-    a = [a[i] + [b[i]] for i in range(4)]
+def _solve4(a):
+    """x with a x = b, a 4 x 4 and b its fifth column (Gaussian elimination with partial
+    pivoting, plain floats; the rows are tuples, replaced whole)."""
+
+    def replaced(rows, i, value):   # rows with rows[i] = value
+        return (value if i == 0 else rows[0], value if i == 1 else rows[1],
+                value if i == 2 else rows[2], value if i == 3 else rows[3])
+
+    def swapped(rows, i, j):        # rows with rows[i] and rows[j] swapped
+        return replaced(replaced(rows, i, rows[j]), j, rows[i])
+
+    def minus(row, factor, other):  # row - factor * other
+        return (row[0] - factor * other[0], row[1] - factor * other[1], row[2] - factor * other[2],
+                row[3] - factor * other[3], row[4] - factor * other[4])
+
     for col in range(4):
         pivot = col  # the first row of the largest |a[i][col]|
         for i in range(col + 1, 4):
             if abs(a[i][col]) > abs(a[pivot][col]):
                 pivot = i
-        a[col], a[pivot] = a[pivot], a[col]
+        a = swapped(a, col, pivot)
         for i in range(col + 1, 4):
             factor = a[i][col] / a[col][col]
-            a[i] = [a[i][j] - factor * a[col][j] for j in range(5)]
-    x = [0.0] * 4
+            a = replaced(a, i, minus(a[i], factor, a[col]))
+    x = (0.0, 0.0, 0.0, 0.0)
     for i in (3, 2, 1, 0):
         known = 0.0
         for j in range(i + 1, 4):
             known += a[i][j] * x[j]
-        x[i] = (a[i][4] - known) / a[i][i]
+        x = replaced(x, i, (a[i][4] - known) / a[i][i])
     return x
 
 
