@@ -167,6 +167,9 @@ class Robot:
         self._qpos = [int(m.joint(f"theta_{w}").qposadr[0]) for w in WHEELS]
         self._geom = [int(m.geom(f"wheel_{w}").id) for w in WHEELS]
         self._coulomb = None if settings.coulomb_speed is None else _CoulombFriction(self)
+        self._warnings = d.warning.number  # MuJoCo's counts of each warning (a view)
+        self._unstable = [index for _, index in _UNSTABLE]
+        self._force = np.empty(6)
         checks.of_type("start", start, Start, "such as Start(pose=(0.5, -0.2, 3.0))")
         at = {**dict(zip(POSE, perturbed(start.pose))), **dict(zip(VELOCITY, perturbed(start.velocity)))}
         position, phi = (at["x"], at["y"]), at["phi"]
@@ -185,12 +188,13 @@ class Robot:
     def _advance(self, n):
         start = self.data.time  # MuJoCo resets the clock with the state if it diverges
         if self._coulomb is not None:
+            step = self._coulomb.step
             for _ in range(n):
-                self._coulomb.step()
+                step()
         elif n > 0:
             mujoco.mj_step(self.model, self.data, n)
-        bad = [name for name, index in _UNSTABLE if self.data.warning[index].number]
-        if bad:  # MuJoCo would reset the state and carry on
+        if self._warnings[self._unstable].any():  # MuJoCo would reset the state and carry on
+            bad = [name for name, index in _UNSTABLE if self._warnings[index]]
             raise SimulationError(f"MuJoCo reported an unstable simulation ({', '.join(bad)}) "
                                   f"in the {n} steps from t = {start:.6g} s")
 
@@ -207,17 +211,26 @@ class Robot:
         call; v the forward component of C's world velocity; omega the vertical component of
         the angular velocity, turned from the body frame (MuJoCo's qvel[3:6]) into the world's.
         """
-        d, rot = self.data, self._frame()
+        return dict(zip(POSE + VELOCITY, self._state(self._frame())))
+
+    def _state(self, rot):
+        """state()'s values in its order, from the base's rotation matrix rot (_frame()): the
+        runs read every quantity of a sample from one rot."""
+        d = self.data
         phi = math.atan2(rot[1, 0], rot[0, 0])
         phi = self._phi + math.remainder(phi - self._phi, 2 * math.pi)
         self._phi = phi
         v = d.qvel[0] * math.cos(phi) + d.qvel[1] * math.sin(phi)
         omega = float(rot[2] @ d.qvel[3:6])
-        return dict(zip(POSE + VELOCITY, (float(d.qpos[0]), float(d.qpos[1]), phi, float(v), omega)))
+        return float(d.qpos[0]), float(d.qpos[1]), phi, float(v), omega
 
     def wheel_angles(self):
         """{theta_R, theta_L}: the wheel angles relative to the base (rad)."""
-        return dict(zip(WHEEL_ANGLES, (float(self.data.qpos[i]) for i in self._qpos)))
+        return dict(zip(WHEEL_ANGLES, self._wheel_angles()))
+
+    def _wheel_angles(self):
+        qpos = self.data.qpos
+        return float(qpos[self._qpos[0]]), float(qpos[self._qpos[1]])
 
     def wheel_speeds(self):
         """Per wheel (right, left): (ground speed, surface speed, lateral speed), m/s.
@@ -226,17 +239,28 @@ class Robot:
         times the wheel's absolute spin about its axle (equal to the ground speed when the wheel
         rolls); lateral: the sideways speed of its contact point (zero when it does not skid).
         """
-        p, d, rot = self.params, self.data, self._frame()
+        return self._wheel_speeds(self._frame())
+
+    def _wheel_speeds(self, rot):
+        """wheel_speeds() from rot (_frame()).  The sums and cross products of 3-vectors in
+        floats (NumPy's call costs more than the arithmetic at this size), the dot products
+        still NumPy's (a BLAS dot may fuse its multiply-adds: the same bits as before)."""
+        p, d = self.params, self.data
         omega = rot @ d.qvel[3:6]
         heading = np.array([rot[0, 0], rot[1, 0], 0.0]) / math.hypot(rot[0, 0], rot[1, 0])
         side = np.array([-heading[1], heading[0], 0.0])
+        axle, w, base = rot[:, 1], omega.tolist(), d.qvel[0:3].tolist()
         out = []
         for sign, dof in zip((-1.0, 1.0), self._dof):
-            centre = d.qvel[0:3] + _cross(omega, rot[:, 1] * sign * p.L)
-            spin = omega + rot[:, 1] * d.qvel[dof]
-            contact = centre + _cross(spin, (0.0, 0.0, -p.R))
-            out.append((float(heading @ centre), float(p.R * (spin @ rot[:, 1])),
-                        float(side @ contact)))
+            arm = [a * sign * p.L for a in axle.tolist()]
+            turn = _cross(w, arm)
+            centre = [base[i] + turn[i] for i in range(3)]
+            rate = float(d.qvel[dof])
+            spin = [w[i] + a * rate for i, a in enumerate(axle.tolist())]
+            roll = _cross(spin, (0.0, 0.0, -p.R))
+            contact = [centre[i] + roll[i] for i in range(3)]
+            out.append((float(heading @ np.array(centre)), float(p.R * (np.array(spin) @ axle)),
+                        float(side @ np.array(contact))))
         return tuple(out)
 
     def wheel_forces(self):
@@ -245,35 +269,46 @@ class Robot:
         wheel off the floor."""
         if self._coulomb is None:
             return self._contact_forces()
-        load, force = self._coulomb.load, self._coulomb.force
-        return tuple((float(load[j]), math.hypot(force[2 * j], force[2 * j + 1])) for j in (0, 1))
+        load, force = self._coulomb.load, self._coulomb.force.tolist()
+        return (float(load[0]), math.hypot(force[0], force[1])), (float(load[1]), math.hypot(force[2], force[3]))
 
     def _contact_forces(self):
-        d, force = self.data, np.empty(6)
+        d, force = self.data, self._force
         out = [(0.0, 0.0), (0.0, 0.0)]
-        geom = d.contact.geom
-        for i in range(d.ncon):
-            for j, wheel in enumerate(self._geom):
-                if wheel in (geom[i, 0], geom[i, 1]):
-                    mujoco.mj_contactForce(self.model, d, i, force)
-                    out[j] = (float(force[0]), math.hypot(force[1], force[2]))
+        if d.ncon:
+            for i, pair in enumerate(d.contact.geom.tolist()):
+                for j, wheel in enumerate(self._geom):
+                    if wheel in pair:
+                        mujoco.mj_contactForce(self.model, d, i, force)
+                        out[j] = (float(force[0]), math.hypot(force[1], force[2]))
         return tuple(out)
 
     def tilt(self):
         """Angle (rad) between the base's vertical axis and the world's (0: level)."""
-        return math.acos(min(1.0, float(self._frame()[2, 2])))
+        return _tilt(self._frame())
 
     def step(self, tau_R, tau_L, duration):
         """Apply the wheel torques (N m), held, for `duration` (a whole number of steps).
 
         Raises SimulationError if MuJoCo reports an unstable simulation.
         """
+        self._drive(tau_R, tau_L, self._steps(duration))
+
+    def _steps(self, duration):
+        """The MuJoCo steps of step(duration), or ValueError if it is not a whole number."""
         n = _mujoco_steps(duration, self.settings, "a step")
         if n < 1 or not math.isclose(n * self.settings.timestep, duration, rel_tol=1e-9):
             raise ValueError(f"duration must be a whole number of timesteps "
                              f"({self.settings.timestep:g} s), got {duration!r}")
+        return n
+
+    def _drive(self, tau_R, tau_L, n):
         self.data.ctrl[:] = tau_R, tau_L
         self._advance(n)
+
+
+def _tilt(rot):
+    return math.acos(min(1.0, float(rot[2, 2])))
 
 
 #: A wheel slips when its contact point moves over the floor faster than this (m/s).  Under
@@ -367,12 +402,20 @@ def open_loop(like, settings=ContactSettings(), t_final=None):
     _check_sampled(like)
     n = _samples(like, t_final, settings)
     robot = Robot(like.params, settings, like.start)
+    steps = robot._steps(like.settings["step"]) if n > 1 else 0
     out = []
     for k in range(n):
-        out.append(robot.state())
+        out.append(robot._state(robot._frame()))
         if k < n - 1:
-            robot.step(like.tau_R[k], like.tau_L[k], like.settings["step"])
-    return {name: np.array([state[name] for state in out]) for name in POSE + VELOCITY}
+            robot._drive(like.tau_R[k], like.tau_L[k], steps)
+    return {name: np.array(column) for name, column in zip(POSE + VELOCITY, zip(*out))}
+
+
+#: What a MuJoCo run reads at a sample, in order: Robot._state's, Robot._wheel_angles', like's.
+_READ = POSE + VELOCITY + WHEEL_ANGLES + REFERENCE_POSE
+#: ContactRun's pairs from Robot.wheel_speeds() and Robot.wheel_forces(), in their order per wheel.
+_SPEEDS = ("ground_speed", "surface_speed", "lateral_speed")
+_FORCES = ("normal_load", "friction_force")
 
 
 def _read_only(column):
@@ -443,33 +486,38 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
                          f"MuJoCo run follows like's reference, got {start.reference_pose}")
     control = numeric.controller(like.params, like.loop)
     robot = Robot(like.params, settings, start)
-    wheel_pairs = ("tau_command", "ground_speed", "surface_speed", "lateral_speed", "normal_load",
-                   "friction_force")
-    columns = {name: [] for name in STATE_NAMES + SIGNAL_NAMES + wheel_pairs + ("tilt",)}
+    steps = robot._steps(like.settings["step"]) if n > 1 else 0
+    order = [_READ.index(name) for name in STATE_NAMES]
+    outputs = LAW_OUTPUTS + TORQUE_OUTPUTS
+    right, left = (outputs.index(name) for name in TORQUE_OUTPUTS)
+    x_r, y_r, phi_r = (getattr(like, name) for name in REFERENCE_POSE)
+    rows = []   # a tuple per sample, in the order of `names` below
     for k in range(n):
-        state = {**robot.state(), **robot.wheel_angles(),
-                 **{name: getattr(like, name)[k] for name in REFERENCE_POSE}}
+        rot = robot._frame()
+        read = robot._state(rot) + robot._wheel_angles() + (x_r[k], y_r[k], phi_r[k])
+        state = [read[i] for i in order]
         values = check_reference(like.reference, like.t[k])
-        out = dict(zip(LAW_OUTPUTS + TORQUE_OUTPUTS, control(*arguments(
-            [state[name] for name in STATE_NAMES], values))))
-        command = tuple(out[name] for name in TORQUE_OUTPUTS)   # (right, left), as every pair
+        out = control(*arguments(state, values))
+        command = out[right], out[left]
         tau = command if torque_limit is None else \
-            tuple(min(max(c, -torque_limit), torque_limit) for c in command)
-        ground, surface, lateral = zip(*robot.wheel_speeds())
-        load, friction = zip(*robot.wheel_forces())
-        row = {**state, **out, **dict(zip(("tau_R", "tau_L"), tau)), "v_r": values.v_r,
-               "omega_r": values.omega_r, "tau_command": command, "ground_speed": ground,
-               "surface_speed": surface, "lateral_speed": lateral, "normal_load": load,
-               "friction_force": friction, "tilt": robot.tilt()}
-        for name, column in columns.items():
-            column.append(row[name])
+            (min(max(command[0], -torque_limit), torque_limit), min(max(command[1], -torque_limit), torque_limit))
+        (speeds_R, speeds_L), (forces_R, forces_L) = robot._wheel_speeds(rot), robot.wheel_forces()
+        rows.append((*state, *out, *tau, values.v_r, values.omega_r, *speeds_R, *speeds_L, *forces_R,
+                     *forces_L, _tilt(rot)))
         if k < n - 1:
-            robot.step(*tau, like.settings["step"])
-    arrays = {name: _read_only(columns[name]) for name in STATE_NAMES + SIGNAL_NAMES}
+            robot._drive(*tau, steps)
+    names = (STATE_NAMES + outputs + ("tau_R", "tau_L", "v_r", "omega_r")
+             + tuple((name, j) for j in (0, 1) for name in _SPEEDS)
+             + tuple((name, j) for j in (0, 1) for name in _FORCES) + ("tilt",))
+    table = np.array(rows, dtype=float)
+    pairs = {"tau_command": list(TORQUE_OUTPUTS),
+             **{name: [(name, 0), (name, 1)] for name in _SPEEDS + _FORCES}}
+    arrays = {name: _read_only(table[:, names.index(name)]) for name in STATE_NAMES + SIGNAL_NAMES}
     sim = Simulation(t=_read_only(like.t[:n]), params=like.params, reference=like.reference,
                      start=start, loop=like.loop,
                      settings=dict(like.settings, kind="mujoco", t_final=float(like.t[n - 1]),
                                    contact=dataclasses.asdict(settings), torque_limit=torque_limit),
                      **arrays)
-    return ContactRun(sim, **{name: _read_only(columns[name]) for name in wheel_pairs + ("tilt",)},
-                      friction=settings.friction)
+    return ContactRun(sim, **{name: _read_only(table[:, [names.index(c) for c in columns]])
+                              for name, columns in pairs.items()},
+                      tilt=_read_only(table[:, names.index("tilt")]), friction=settings.friction)
