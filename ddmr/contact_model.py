@@ -98,7 +98,7 @@ class _CoulombFriction:
     """
 
     def __init__(self, robot):
-        m, d = robot.model, robot.data
+        m, d = self._model, self._data = robot.model, robot.data
         self.robot = robot
         self.bodies = [int(m.body(f"wheel_{w}").id) for w in WHEELS]
         self.ahead = mujoco.MjData(m)
@@ -110,6 +110,7 @@ class _CoulombFriction:
         self._jacs = np.zeros((5, m.nv))
         self._J = self._jacs[:4]
         self._MJ, self._x = np.zeros((4, m.nv)), np.zeros((1, m.nv))
+        self._MJT, self._x0 = self._MJ.T, self._x[0]
         self._down = np.array([0.0, 0.0, -robot.params.R])  # from a wheel's centre to its floor point
         self._point = np.zeros(3)
         self._rows = [(body, self._jacs[2 * j:2 * j + 3]) for j, body in enumerate(self.bodies)]
@@ -120,14 +121,13 @@ class _CoulombFriction:
         self._ahead_qpos, self._ahead_xpos = self.ahead.qpos, self.ahead.xpos
 
     def step(self):
-        robot = self.robot
-        m, d, h = robot.model, robot.data, self._h
+        m, d, h = self._model, self._data, self._h
         self._applied[:] = 0.0
         mujoco.mj_step1(m, d)
         mujoco.mj_fwdActuation(m, d)
         mujoco.mj_fwdAcceleration(m, d)
         mujoco.mj_solveM(m, d, self._x, self.constraint)
-        u = self._qvel + h * (self._qacc_smooth + self._x[0])
+        u = self._qvel + h * (self._qacc_smooth + self._x0)
         ahead, point, xpos = self.ahead, self._point, self._ahead_xpos
         self._ahead_qpos[:] = self._qpos
         mujoco.mj_integratePos(m, self._ahead_qpos, u, h)
@@ -138,12 +138,12 @@ class _CoulombFriction:
             mujoco.mj_jac(m, ahead, jac, None, point, body)
         mujoco.mj_solveM(m, d, self._MJ, self._J)
         mu, load = self._mu, self.load
-        self.force = np.array(_solve(self._J @ u, h * (self._J @ self._MJ.T), mu * max(load[0], 0.0),
+        self.force = np.array(_solve(self._J @ u, h * (self._J @ self._MJT), mu * max(load[0], 0.0),
                                     mu * max(load[1], 0.0), self._v2, self.force))
         self._applied[:] = self.force @ self._J
         mujoco.mj_step2(m, d)
         self.constraint[0] = self._qfrc_constraint
-        (n_R, _), (n_L, _) = robot._contact_forces()
+        (n_R, _), (n_L, _) = self.robot._contact_forces()
         self.load = [n_R, n_L]
 
 

@@ -225,3 +225,59 @@ def test_a_run_until_a_time_is_the_run_stopped_there(short_run):
     # slips): at most a hair over it, the soft contact's regularisation (1.0003 here)
     assert use.shape == (501, 2) and 0.99 < np.nanmax(use) <= 1.001
     assert np.array_equal(cut.friction_use(), use[:301], equal_nan=True)
+
+
+def test_closed_loop_run_records_the_robots_public_readings(short_run):
+    """closed_loop_run reads a sample in one pass (one rotation matrix, rows of a table); its
+    record must be, bit for bit, what Robot's public readings and the controller give sample by
+    sample.  Coulomb friction with a torque limit that clips, so that every column differs."""
+    from ddmr import numeric
+    from ddmr.layout import (LAW_OUTPUTS, SIGNAL_NAMES, STATE_NAMES, TORQUE_OUTPUTS, arguments,
+                             check_reference)
+
+    settings = mjcf.ContactSettings(friction=0.8, time_constant=1e-3, timestep=5e-4, coulomb_speed=2e-3)
+    run = cm.closed_loop_run(short_run, settings, torque_limit=0.3, t_final=0.05)
+    robot, control = cm.Robot(TABLE_I, settings), numeric.controller(TABLE_I, short_run.loop)
+    rows = []
+    for k in range(len(run.sim.t)):
+        state = {**robot.state(), **robot.wheel_angles(),
+                 **{name: getattr(short_run, name)[k] for name in ("x_r", "y_r", "phi_r")}}
+        values = check_reference(short_run.reference, short_run.t[k])
+        out = dict(zip(LAW_OUTPUTS + TORQUE_OUTPUTS,
+                       control(*arguments([state[name] for name in STATE_NAMES], values))))
+        command = [out[name] for name in TORQUE_OUTPUTS]
+        tau = [min(max(c, -0.3), 0.3) for c in command]
+        row = {**state, **out, "tau_R": tau[0], "tau_L": tau[1], "v_r": values.v_r,
+               "omega_r": values.omega_r, "tau_command": command, "tilt": robot.tilt()}
+        row.update(zip(("ground_speed", "surface_speed", "lateral_speed"), zip(*robot.wheel_speeds())))
+        row.update(zip(("normal_load", "friction_force"), zip(*robot.wheel_forces())))
+        rows.append(row)
+        robot.step(*tau, 1e-3)
+    assert any(abs(c) > 0.3 for row in rows for c in row["tau_command"])  # it clips
+    for name in STATE_NAMES + SIGNAL_NAMES:
+        assert getattr(run.sim, name).tobytes() == np.array([row[name] for row in rows]).tobytes(), name
+    for name in ("tau_command", "ground_speed", "surface_speed", "lateral_speed", "normal_load",
+                 "friction_force", "tilt"):
+        assert getattr(run, name).tobytes() == np.array([row[name] for row in rows]).tobytes(), name
+
+
+def test_wheel_speeds_give_the_bits_of_the_vector_formulas():
+    """Robot.wheel_speeds does its 3-vector sums and cross products in floats, for speed: the
+    same operations as the NumPy vector formulas (the dot products NumPy's in both), the same
+    bits, on a robot turning and sliding (Coulomb friction 0.2, torques over its limit)."""
+    settings = mjcf.ContactSettings(friction=0.2, time_constant=1e-3, timestep=5e-4, coulomb_speed=2e-3)
+    robot, p = cm.Robot(TABLE_I, settings, Start(pose=(0.0, 0.0, 2.0), velocity=(0.5, 1.0))), TABLE_I
+    for _ in range(20):
+        robot.step(1.0, -0.5, 5e-3)
+        rot, d = robot._frame(), robot.data
+        omega = rot @ d.qvel[3:6]
+        heading = np.array([rot[0, 0], rot[1, 0], 0.0]) / math.hypot(rot[0, 0], rot[1, 0])
+        side = np.array([-heading[1], heading[0], 0.0])
+        expected = []
+        for sign, dof in zip((-1.0, 1.0), robot._dof):
+            centre = d.qvel[0:3] + np.cross(omega, rot[:, 1] * sign * p.L)
+            spin = omega + rot[:, 1] * d.qvel[dof]
+            contact = centre + np.cross(spin, (0.0, 0.0, -p.R))
+            expected.append((heading @ centre, p.R * (spin @ rot[:, 1]), side @ contact))
+        assert np.array(robot.wheel_speeds()).tobytes() == np.array(expected).tobytes()
+    assert max(abs(s - g) for g, s, _ in robot.wheel_speeds()) > 10 * cm.SLIP_SPEED  # sliding
