@@ -73,8 +73,9 @@ def _mujoco_steps(duration, settings, what):
 
 
 def _cross(a, b):
-    """a x b of two 3-vectors (numpy.cross costs more than the arithmetic at this size)."""
-    return np.array((a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]))
+    """a x b of two 3-vectors of floats, as a tuple (numpy.cross costs more than the arithmetic
+    at this size)."""
+    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
 
 
 def build_model(params, settings=ContactSettings()):
@@ -249,16 +250,17 @@ class Robot:
         omega = rot @ d.qvel[3:6]
         heading = np.array([rot[0, 0], rot[1, 0], 0.0]) / math.hypot(rot[0, 0], rot[1, 0])
         side = np.array([-heading[1], heading[0], 0.0])
-        axle, w, base = rot[:, 1], omega.tolist(), d.qvel[0:3].tolist()
+        axle = rot[:, 1]
+        (a0, a1, a2), w, (b0, b1, b2) = axle.tolist(), omega.tolist(), d.qvel[0:3].tolist()
+        down = (0.0, 0.0, -p.R)
         out = []
         for sign, dof in zip((-1.0, 1.0), self._dof):
-            arm = [a * sign * p.L for a in axle.tolist()]
-            turn = _cross(w, arm)
-            centre = [base[i] + turn[i] for i in range(3)]
+            t0, t1, t2 = _cross(w, (a0 * sign * p.L, a1 * sign * p.L, a2 * sign * p.L))
+            centre = (b0 + t0, b1 + t1, b2 + t2)
             rate = float(d.qvel[dof])
-            spin = [w[i] + a * rate for i, a in enumerate(axle.tolist())]
-            roll = _cross(spin, (0.0, 0.0, -p.R))
-            contact = [centre[i] + roll[i] for i in range(3)]
+            spin = (w[0] + a0 * rate, w[1] + a1 * rate, w[2] + a2 * rate)
+            r0, r1, r2 = _cross(spin, down)
+            contact = (centre[0] + r0, centre[1] + r1, centre[2] + r2)
             out.append((float(heading @ np.array(centre)), float(p.R * (np.array(spin) @ axle)),
                         float(side @ np.array(contact))))
         return tuple(out)
