@@ -194,7 +194,7 @@ class Robot:
                 step()
         elif n > 0:
             mujoco.mj_step(self.model, self.data, n)
-        if self._warnings[self._unstable].any():  # MuJoCo would reset the state and carry on
+        if np.count_nonzero(self._warnings[self._unstable]):  # MuJoCo would reset the state and carry on
             bad = [name for name, index in _UNSTABLE if self._warnings[index]]
             raise SimulationError(f"MuJoCo reported an unstable simulation ({', '.join(bad)}) "
                                   f"in the {n} steps from t = {start:.6g} s")
