@@ -39,7 +39,7 @@ except ImportError as error:  # the one ddmr module with an optional dependency
                       "environment.txt pins)") from error
 
 from . import checks, numeric
-from .coulomb import _solve, coulomb_forces  # noqa: F401 (cm.coulomb_forces, as extensions/07 names it)
+from .coulomb import _solve, coulomb_forces  # noqa: F401 (extensions/07 cites cm.coulomb_forces)
 from .layout import (KINEMATIC, LAW_OUTPUTS, POSE, REFERENCE_POSE, SIGNAL_NAMES, STATE_NAMES,
                      TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES, SimulationError, arguments,
                      check_reference, perturbed)
@@ -116,7 +116,8 @@ class _CoulombFriction:
         self._point = np.zeros(3)
         self._rows = [(body, self._jacs[2 * j:2 * j + 3]) for j, body in enumerate(self.bodies)]
         settings = robot.settings
-        self._h, self._mu, self._v2 = settings.timestep, settings.friction, float(settings.coulomb_speed) ** 2
+        self._h, self._mu = settings.timestep, settings.friction
+        self._v2 = float(settings.coulomb_speed) ** 2
         self._applied, self._qvel, self._qacc_smooth = d.qfrc_applied, d.qvel, d.qacc_smooth
         self._qpos, self._qfrc_constraint = d.qpos, d.qfrc_constraint
         self._ahead_qpos, self._ahead_xpos = self.ahead.qpos, self.ahead.xpos
@@ -194,7 +195,7 @@ class Robot:
                 step()
         elif n > 0:
             mujoco.mj_step(self.model, self.data, n)
-        if np.count_nonzero(self._warnings[self._unstable]):  # MuJoCo would reset the state and carry on
+        if np.count_nonzero(self._warnings[self._unstable]):  # MuJoCo would reset and carry on
             bad = [name for name, index in _UNSTABLE if self._warnings[index]]
             raise SimulationError(f"MuJoCo reported an unstable simulation ({', '.join(bad)}) "
                                   f"in the {n} steps from t = {start:.6g} s")
@@ -272,7 +273,8 @@ class Robot:
         if self._coulomb is None:
             return self._contact_forces()
         load, force = self._coulomb.load, self._coulomb.force.tolist()
-        return (float(load[0]), math.hypot(force[0], force[1])), (float(load[1]), math.hypot(force[2], force[3]))
+        return ((float(load[0]), math.hypot(force[0], force[1])),
+                (float(load[1]), math.hypot(force[2], force[3])))
 
     def _contact_forces(self):
         d, force = self.data, self._force
@@ -502,7 +504,7 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
         out = control(*arguments(state, values))
         command = out[right], out[left]
         tau = command if torque_limit is None else \
-            (min(max(command[0], -torque_limit), torque_limit), min(max(command[1], -torque_limit), torque_limit))
+            tuple(min(max(c, -torque_limit), torque_limit) for c in command)
         (speeds_R, speeds_L), (forces_R, forces_L) = robot._wheel_speeds(rot), robot.wheel_forces()
         rows.append((*state, *out, *tau, values.v_r, values.omega_r, *speeds_R, *speeds_L, *forces_R,
                      *forces_L, _tilt(rot)))
