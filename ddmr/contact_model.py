@@ -39,10 +39,10 @@ except ImportError as error:  # the one ddmr module with an optional dependency
                       "environment.txt pins)") from error
 
 from . import checks, numeric
-from .coulomb import _solve, coulomb_forces  # noqa: F401 (extensions/07 cites cm.coulomb_forces)
+from .coulomb import coulomb_forces, unchecked_forces  # noqa: F401 (extensions/07 cites cm.coulomb_forces)
 from .layout import (KINEMATIC, LAW_OUTPUTS, POSE, REFERENCE_POSE, SIGNAL_NAMES, STATE_NAMES,
                      TORQUE_OUTPUTS, VELOCITY, WHEEL_ANGLES, SimulationError, arguments,
-                     check_reference, perturbed)
+                     check_reference, perturbed, picker)
 from .mjcf import WHEELS, ContactSettings, build_mjcf
 from .scenario import Start
 from .simulation import Simulation
@@ -140,7 +140,7 @@ class _CoulombFriction:
             mujoco.mj_jac(m, ahead, jac, None, point, body)
         mujoco.mj_solveM(m, d, self._MJ, self._J)
         mu, load = self._mu, self.load
-        self.force = np.array(_solve(self._J @ u, h * (self._J @ self._MJT), mu * max(load[0], 0.0),
+        self.force = np.array(unchecked_forces(self._J @ u, h * (self._J @ self._MJT), mu * max(load[0], 0.0),
                                     mu * max(load[1], 0.0), self._v2, self.force))
         self._applied[:] = self.force @ self._J
         mujoco.mj_step2(m, d)
@@ -491,23 +491,23 @@ def closed_loop_run(like, settings=ContactSettings(), torque_limit=None, t_final
     control = numeric.controller(like.params, like.loop)
     robot = Robot(like.params, settings, start)
     steps = robot._steps(like.settings["step"]) if n > 1 else 0
-    order = [_READ.index(name) for name in STATE_NAMES]
+    pick_state = picker(STATE_NAMES, _READ)
     outputs = LAW_OUTPUTS + TORQUE_OUTPUTS
     right, left = (outputs.index(name) for name in TORQUE_OUTPUTS)
-    x_r, y_r, phi_r = (getattr(like, name) for name in REFERENCE_POSE)
+    reference_pose = [getattr(like, name) for name in REFERENCE_POSE]
     rows = []   # a tuple per sample, in the order of `names` below
     for k in range(n):
         rot = robot._frame()
-        read = robot._state(rot) + robot._wheel_angles() + (x_r[k], y_r[k], phi_r[k])
-        state = [read[i] for i in order]
+        read = robot._state(rot) + robot._wheel_angles() + tuple(c[k] for c in reference_pose)
+        state = pick_state(read)
         values = check_reference(like.reference, like.t[k])
         out = control(*arguments(state, values))
         command = out[right], out[left]
         tau = command if torque_limit is None else \
             tuple(min(max(c, -torque_limit), torque_limit) for c in command)
         (speeds_R, speeds_L), (forces_R, forces_L) = robot._wheel_speeds(rot), robot.wheel_forces()
-        rows.append((*state, *out, *tau, values.v_r, values.omega_r, *speeds_R, *speeds_L, *forces_R,
-                     *forces_L, _tilt(rot)))
+        rows.append(state + tuple(out) + tuple(tau) + (values.v_r, values.omega_r) + speeds_R
+                    + speeds_L + forces_R + forces_L + (_tilt(rot),))
         if k < n - 1:
             robot._drive(*tau, steps)
     names = (STATE_NAMES + outputs + ("tau_R", "tau_L", "v_r", "omega_r")

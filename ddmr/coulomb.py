@@ -19,7 +19,7 @@ import numpy as np
 
 from .layout import SimulationError
 
-__all__ = ["coulomb_forces"]
+__all__ = ["coulomb_forces", "unchecked_forces"]
 
 
 def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10):
@@ -45,10 +45,10 @@ def coulomb_forces(slip, B, loads, speed, start=(0.0, 0.0, 0.0, 0.0), tol=1e-10)
     """
     B, w0 = _float_array(B, (4, 4), "B"), _float_array(slip, (4,), "slip")
     start, loads = _float_array(start, (4,), "start"), _float_array(loads, (2,), "loads")
-    return _solve(w0, B, float(loads[0]), float(loads[1]), float(speed) ** 2, start, tol)
+    return unchecked_forces(w0, B, float(loads[0]), float(loads[1]), float(speed) ** 2, start, tol)
 
 
-def _solve(w0, B, k0, k2, v2, start, tol=1e-10):
+def unchecked_forces(w0, B, k0, k2, v2, start, tol=1e-10):
     """coulomb_forces without its checks, for ddmr.contact_model's step (10^5 calls in a run,
     where the checks cost more than the solve): w0, B, start float arrays, C-ordered, of shapes
     (4,), (4, 4), (4,); k0, k2 the loads (floats); v2 the speed squared."""
