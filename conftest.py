@@ -122,19 +122,6 @@ def pytest_collection_modifyitems(session, config, items):
                 notebook.skip_compare = tuple(notebook.skip_compare) + IMAGE_OUTPUTS
     for notebook, index in sorted(last.items(), key=lambda pair: -pair[1]):
         items.insert(index + 1, WrittenFiles.from_parent(notebook, name="written files"))
-    # The long files first: `--dist loadfile` hands the files to the workers in this order, and
-    # a long one handed out last keeps one worker busy while the others wait.  The notebooks,
-    # then the files with a slow test, then the rest; each file's items keep their order.
-    rank = {}
-    for item in items:
-        long = _notebook(item) is not None or isinstance(item, WrittenFiles)
-        weight = 0 if long else 1 if item.get_closest_marker("slow") else 2
-        rank[_file(item)] = min(rank.get(_file(item), weight), weight)
-    items.sort(key=lambda item: rank[_file(item)])
-
-
-def _file(item) -> str:
-    return item.nodeid.split("::")[0]
 
 
 @pytest.hookimpl(tryfirst=True)
