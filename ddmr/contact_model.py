@@ -140,8 +140,9 @@ class _CoulombFriction:
             mujoco.mj_jac(m, ahead, jac, None, point, body)
         mujoco.mj_solveM(m, d, self._MJ, self._J)
         mu, load = self._mu, self.load
-        self.force = np.array(unchecked_forces(self._J @ u, h * (self._J @ self._MJT), mu * max(load[0], 0.0),
-                                    mu * max(load[1], 0.0), self._v2, self.force))
+        self.force = np.array(unchecked_forces(self._J @ u, h * (self._J @ self._MJT),
+                                               mu * max(load[0], 0.0), mu * max(load[1], 0.0),
+                                               self._v2, self.force))
         self._applied[:] = self.force @ self._J
         mujoco.mj_step2(m, d)
         self.constraint[0] = self._qfrc_constraint
