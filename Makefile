@@ -26,6 +26,10 @@ python-version:
 # --compile-bytecode writes the packages' .pyc files once: without them every Python process
 # (a pytest worker, a notebook's kernel) compiles SymPy, SciPy and matplotlib from source again,
 # about 5 s each where PYTHONDONTWRITEBYTECODE is set (as on the machines this was measured on).
+# rfc3987-syntax (jupyter-events' jsonschema[format-nongpl] brings it) is removed again: jsonschema
+# imports it whenever it is installed, for its "iri" format checker, and it compiles a grammar as
+# it is imported, about 1.6 s of CPU in every process that imports nbformat (each pytest worker,
+# nbgrader's and nbconvert's commands, JupyterLab).  Nothing here checks an IRI's syntax.
 # ddmr and tools/ are compiled too (the editable install writes none): ddmr/generated.py alone
 # takes 0.09 s to compile in every process; an edited module's .pyc is stale and skipped.
 UV_PIN := $(shell grep -i '^uv==' environment.txt)
@@ -39,6 +43,7 @@ $(STAMP): environment.txt environment-nodeps.txt pyproject.toml
 	  || { echo "uv did not install the environment; installing it with pip"; \
 	       $(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt \
 	       && $(PY) -m pip install --quiet --disable-pip-version-check --no-deps -r environment-nodeps.txt; }
+	$(PY) -m pip uninstall --quiet --disable-pip-version-check -y rfc3987-syntax
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps -e .
 	$(PY) -m compileall -q ddmr tools
 	touch $(STAMP)
