@@ -380,16 +380,20 @@ def bounds(expression, low, high, pieces=BOUND_PIECES):
     >>> bounds(parse_expression("2"), 0, 1)
     (2.0, 2.0)
     """
-    if not expression.has(t):  # a constant has the same range on every piece: evaluate it once
-        pieces = 1
     with mpmath.workprec(60):
-        start, end = _interval(sp.sympify(low)), _interval(sp.sympify(high))
+        start, end = _enclosure(sp.sympify(low))(None), _enclosure(sp.sympify(high))(None)
+        try:
+            enclose = _enclosure(expression)     # a constant part outside a domain raises here
+        except (ValueError, ZeroDivisionError, TypeError):
+            return -math.inf, math.inf
+        if not expression.has(t):  # a constant has the same range on every piece: evaluate it once
+            pieces = 1
         width = (end - start) / pieces
         lo, hi = math.inf, -math.inf
         for i in range(pieces):
             piece = mpmath.iv.mpf([(start + i * width).a, (start + (i + 1) * width).b])
             try:
-                value = _interval(expression, piece)
+                value = enclose(piece)
             except (ValueError, ZeroDivisionError, TypeError):   # outside a domain
                 return -math.inf, math.inf
             lo, hi = min(lo, float(value.a)), max(hi, float(value.b))
@@ -417,32 +421,62 @@ _INTERVAL_FUNCTIONS = {sp.sin: mpmath.iv.sin, sp.cos: mpmath.iv.cos, sp.tan: mpm
                        sp.atan: _monotone(mpmath.atan), sp.cosh: _cosh}
 
 
-def _interval(expression, piece=None):
-    """An expression's range over piece (an mpmath.iv interval of t), node by node."""
+def _enclosure(expression):
+    """A function of a piece (an mpmath.iv interval of t) giving the expression's range over it.
+
+    Built once, node by node over the SymPy expression, so that a piece costs only its interval
+    arithmetic; a subexpression free of t (such as 17/7 or pi) is evaluated as it is built, once,
+    at the caller's precision.  Each piece does the same operations in the same order as an
+    evaluation from scratch, so it gives the same bits.
+    """
     if expression == t:
-        return piece
+        return lambda piece: piece
+    enclose = _node(expression)
+    if expression.has(t):
+        return enclose
+    value = enclose(None)
+    return lambda piece: value
+
+
+def _node(expression):
+    """The range of one node, from its arguments' enclosures."""
     if expression is sp.pi:
-        return mpmath.iv.pi
+        return lambda piece: mpmath.iv.pi
     if expression.is_Rational:
-        return mpmath.iv.mpf(expression.p) / expression.q
+        return lambda piece: mpmath.iv.mpf(expression.p) / expression.q
     if expression.is_Float:
-        return mpmath.iv.mpf(str(expression))
-    if expression.is_Add:
-        return sum((_interval(arg, piece) for arg in expression.args), mpmath.iv.mpf(0))
-    if expression.is_Mul:
-        product = mpmath.iv.mpf(1)
-        for arg in expression.args:
-            product *= _interval(arg, piece)
+        return lambda piece: mpmath.iv.mpf(str(expression))
+    args = [_enclosure(arg) for arg in expression.args]
+    if expression.is_Add or expression.is_Mul:   # from the first term: 0 + x and 1 * x are x
+        first, rest = args[0], args[1:]
+        if expression.is_Add:
+            def total(piece):
+                value = first(piece)
+                for arg in rest:
+                    value = value + arg(piece)
+                return value
+            return total
+
+        def product(piece):
+            value = first(piece)
+            for arg in rest:
+                value = value * arg(piece)
+            return value
         return product
     if expression.is_Pow:
-        base, exponent = expression.args
-        if exponent.is_Integer:
-            return _interval(base, piece) ** int(exponent)
-        base = _interval(base, piece)
-        if base.a < 0:      # a root of a negative number: not real there
-            raise ValueError("a fractional power of a negative number")
-        return base ** _interval(exponent, piece)
+        base, exponent = args
+        if expression.exp.is_Integer:
+            power = int(expression.exp)
+            return lambda piece: base(piece) ** power
+
+        def root(piece):
+            low_high = base(piece)
+            if low_high.a < 0:      # a root of a negative number: not real there
+                raise ValueError("a fractional power of a negative number")
+            return low_high ** exponent(piece)
+        return root
     function = _INTERVAL_FUNCTIONS.get(expression.func)
     if function is None:
         raise TypeError(f"no interval form for {expression.func}")
-    return function(_interval(expression.args[0], piece))
+    (arg,) = args
+    return lambda piece: function(arg(piece))

@@ -37,16 +37,41 @@ def test_a_constant_is_bounded_in_one_evaluation(monkeypatch):
     from ddmr import expressions
 
     calls = []
-    interval = expressions._interval
-    monkeypatch.setattr(expressions, "_interval", lambda *args: calls.append(args) or interval(*args))
+    enclosure = expressions._enclosure
+
+    def counted(expression):   # each evaluation of an expression's enclosure, with the piece
+        enclose = enclosure(expression)
+        return lambda piece: calls.append((expression, piece)) or enclose(piece)
+
+    monkeypatch.setattr(expressions, "_enclosure", counted)
     constant = parse_expression("2 + 3/7")  # 17/7: not a binary fraction, so its interval is wide
     low, high = bounds(constant, 0, 10)
     assert low <= 17 / 7 <= high and high - low < 1e-15
-    assert [args[0] for args in calls if len(args) == 2] == [constant]   # not one per piece
+    assert [e for e, piece in calls if piece is not None] == [constant]   # not one per piece
     calls.clear()
     ramp = parse_expression("2 + t/7")
     bounds(ramp, 0, 10)
-    assert sum(len(args) == 2 and args[0] == ramp for args in calls) == expressions.BOUND_PIECES
+    assert sum(e == ramp and piece is not None for e, piece in calls) == expressions.BOUND_PIECES
+
+
+def test_bounds_are_those_of_each_piece_evaluated_from_scratch():
+    # the enclosure is built once and evaluated on every piece: the same bits as evaluating
+    # each node of the expression again for each piece, in plain mpmath.iv
+    import mpmath
+
+    from ddmr import expressions
+
+    text, end = "exp(sin(t)) - 1/(2 + cos(2*t)) + 0.3*t**2*atan(t/3)", 5.0
+    pieces = 64
+    with mpmath.workprec(60):
+        width = mpmath.iv.mpf(end) / pieces
+        lo, hi = math.inf, -math.inf
+        for i in range(pieces):
+            x = mpmath.iv.mpf([(i * width).a, ((i + 1) * width).b])
+            value = (mpmath.iv.exp(mpmath.iv.sin(x)) + (-1) * (2 + mpmath.iv.cos(2 * x)) ** -1
+                     + mpmath.iv.mpf("0.3") * x ** 2 * expressions._INTERVAL_FUNCTIONS[sp.atan](x / 3))
+            lo, hi = min(lo, float(value.a)), max(hi, float(value.b))
+    assert bounds(parse_expression(text), 0, end, pieces=pieces) == (lo, hi)
 
 
 def test_bounds_of_a_pole_are_infinite():
