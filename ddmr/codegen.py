@@ -277,11 +277,18 @@ def _linearised_loop():
 
 
 @functools.lru_cache(maxsize=None)
+def _hoisted_plant():
+    """_hoist of the torque map and of the plant's rates: the same for every configuration and
+    backend, so factored once (two fifths of the generator's time when it was done for each)."""
+    torques = _hoist(_torque_expressions(), (*_U, _SYMBOL["v"], _SYMBOL["omega"]), "c_tau")
+    return torques, _hoist(_dynamics_expressions(), _NU_ARGS, "c_nu")
+
+
+@functools.lru_cache(maxsize=None)
 def _definitions(config, backend):
     """{role: (arguments, expressions)} of every function of one configuration and backend."""
-    torques, tau_symbols, tau_coefficients = _hoist(
-        _torque_expressions(), (*_U, _SYMBOL["v"], _SYMBOL["omega"]), "c_tau")
-    rates, nu_symbols, nu_coefficients = _hoist(_dynamics_expressions(), _NU_ARGS, "c_nu")
+    (torques, tau_symbols, tau_coefficients), (rates, nu_symbols, nu_coefficients) = _hoisted_plant()
+    torques, rates = list(torques), list(rates)     # each configuration's lists its own
     law = dict(zip(LAW_OUTPUTS, _law_expressions(config.law, config.error_pose)))
     to_plant = dict(zip(PARAMETERS, _PLANT))
     kinematics = [e.xreplace(to_plant) for e in _kinematic_expressions(config.plant_point)]
