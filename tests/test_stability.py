@@ -404,10 +404,13 @@ def test_07_quotes_the_published_numbers_as_the_file_holds_them():
 
 
 @pytest.mark.slow  # 300,000 evaluations: about 3 s
-def test_monodromy_bounds_its_work():
+def test_monodromy_bounds_its_work(monkeypatch):
     """A period of a million seconds (the reference repeats after it) is refused after MAX_RHS
-    evaluations, naming the bound, not integrated for minutes."""
+    evaluations, naming the bound, not integrated for minutes.  The bound is lowered here (the
+    default's 300000 evaluations took 3 s), so the refusal is reached by the same count sooner."""
     def steady(time):
         return (2.0, 1.0, 0.0, 0.0)
-    with pytest.raises(RuntimeError, match="more than MAX_RHS = 300000 evaluations"):
+    assert stability.MAX_RHS == 300_000
+    monkeypatch.setattr(stability, "MAX_RHS", 3000)
+    with pytest.raises(RuntimeError, match="more than MAX_RHS = 3000 evaluations"):
         stability.monodromy(TABLE_I, steady, 1e6, rtol=1e-12, atol=1e-14)
