@@ -183,8 +183,9 @@ def _steady(fig):
     Rounded, they are the same numbers on every machine; what can still differ is the drawn data
     itself, below a thousandth of a pixel, which moves anti-aliased pixels by a level or two.
     """
-    if fig.get_layout_engine() is not None:
-        fig.draw_without_rendering()
+    engine = fig.get_layout_engine()
+    if engine is not None:   # the layout alone: a draw (even with the output off) costs as much again
+        engine.execute(fig)
     drop_layout_engine(fig)
     for ax in fig.axes:
         ax.set_position([round(v, POSITION_DECIMALS) for v in ax.get_position().bounds])

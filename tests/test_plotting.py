@@ -91,11 +91,29 @@ def _constrained_save(directory):
 
 
 def test_a_laid_out_figure_is_drawn_once_per_file(tmp_path, monkeypatch):
-    """The layout once, then one drawing per file: with matplotlib's placeholder engine
-    (set_layout_engine("none")) each savefig drew twice, 5 draws in all."""
+    """The layout by its engine alone, then one drawing per file: with matplotlib's placeholder
+    engine (set_layout_engine("none")) each savefig drew twice, and the layout pass was a draw
+    with the output off, 5 draws in all."""
     calls = _counting_draws(monkeypatch)
     _constrained_save(tmp_path)
-    assert len(calls) == 3
+    assert len(calls) == 2
+
+
+@pytest.mark.slow
+def test_the_layout_engine_alone_gives_the_bytes_of_a_layout_drawn_whole(tmp_path):
+    # the figures of the main scenario (Fig. 3's equal aspect among them), laid out as before:
+    # drawn whole with the output off, the engine then dropped, so save_figure lays out nothing
+    from ddmr import figures
+    from ddmr.simulation import simulate
+    sim = simulate(t_final=2.0)
+    for name in ("fig3_path", "fig9_tracking_errors"):
+        new, old = (figures.MAIN_FIGURES[name](sim) for _ in range(2))
+        old.draw_without_rendering()
+        plotting.drop_layout_engine(old)
+        written = [save_figure(fig, name, tmp_path / label) for fig, label in ((new, "a"), (old, "b"))]
+        plt.close(new)
+        plt.close(old)
+        assert [p.read_bytes() for p in written[0]] == [p.read_bytes() for p in written[1]], name
 
 
 @pytest.mark.slow
