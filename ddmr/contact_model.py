@@ -246,26 +246,28 @@ class Robot:
 
     def _wheel_speeds(self, rot):
         """wheel_speeds() from rot (_frame()).  The sums and cross products of 3-vectors in
-        floats (NumPy's call costs more than the arithmetic at this size), the dot products
-        still NumPy's (a BLAS dot may fuse its multiply-adds: the same bits as before)."""
-        p, d = self.params, self.data
-        omega = rot @ d.qvel[3:6]
+        floats (NumPy's call costs more than the arithmetic at this size); the six dot products
+        NumPy's, in one call: a stack of (1, 3) @ (3, 1) runs the dot loop of `a @ b` on each
+        (a BLAS dot may fuse its multiply-adds: the same bits as six `@`)."""
+        p, qvel = self.params, self.data.qvel
+        omega = rot @ qvel[3:6]
         heading = np.array([rot[0, 0], rot[1, 0], 0.0]) / math.hypot(rot[0, 0], rot[1, 0])
-        side = np.array([-heading[1], heading[0], 0.0])
-        axle = rot[:, 1]
-        (a0, a1, a2), w, (b0, b1, b2) = axle.tolist(), omega.tolist(), d.qvel[0:3].tolist()
+        h0, h1, h2 = heading.tolist()
+        axle, w, (b0, b1, b2) = rot[:, 1].tolist(), omega.tolist(), qvel[0:3].tolist()
+        a0, a1, a2 = axle
         down = (0.0, 0.0, -p.R)
-        out = []
+        vectors = []   # per wheel: its centre's velocity, its spin, its floor point's velocity
         for sign, dof in zip((-1.0, 1.0), self._dof):
             t0, t1, t2 = _cross(w, (a0 * sign * p.L, a1 * sign * p.L, a2 * sign * p.L))
             centre = (b0 + t0, b1 + t1, b2 + t2)
-            rate = float(d.qvel[dof])
+            rate = float(qvel[dof])
             spin = (w[0] + a0 * rate, w[1] + a1 * rate, w[2] + a2 * rate)
             r0, r1, r2 = _cross(spin, down)
-            contact = (centre[0] + r0, centre[1] + r1, centre[2] + r2)
-            out.append((float(heading @ np.array(centre)), float(p.R * (np.array(spin) @ axle)),
-                        float(side @ np.array(contact))))
-        return tuple(out)
+            vectors += (centre, spin, (centre[0] + r0, centre[1] + r1, centre[2] + r2))
+        onto = ((h0, h1, h2), axle, (-h1, h0, 0.0)) * 2   # heading, axle, side, each wheel
+        dots = np.array(vectors)[:, None, :] @ np.array(onto)[:, :, None]
+        g_R, s_R, l_R, g_L, s_L, l_L = dots.ravel().tolist()
+        return (g_R, p.R * s_R, l_R), (g_L, p.R * s_L, l_L)
 
     def wheel_forces(self):
         """Per wheel (right, left): (normal load, friction force magnitude), N, of the last step
