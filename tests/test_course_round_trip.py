@@ -54,21 +54,22 @@ def test_nbgrader_grades_the_course(tmp_path, monkeypatch):
     name = "05_error_dynamics"
     monkeypatch.setenv("DDMR_FIGURES_DIR", str(tmp_path / "figures"))
     folder = tmp_path / "course"
-    # tools/course.py stamps the gradebook with nbgrader's migration head, read in its own process:
-    # the head the `alembic heads` command names (what nbgrader itself would have stamped).  The
-    # command reads nbgrader's migrations, not the gradebook: it runs while the course is written.
+    write_course(folder, DERIVATIONS / f"{name}.ipynb")
+    # tools/course.py stamps the gradebook with nbgrader's migration head, which it reads from
+    # alembic's ScriptDirectory: it must be the head `alembic heads` names, what nbgrader itself
+    # would have stamped (nbgrader.api.get_alembic_version runs that command and takes its first
+    # word).  alembic.command.heads is what the command runs (the `alembic` script calls
+    # alembic.config.main, which dispatches `heads` to it): here, in this process, with nbgrader's
+    # own alembic.ini, rather than a fresh interpreter that imports nbgrader again (2.7 s of CPU).
+    from alembic import command
+    from alembic.config import Config
     from nbgrader.dbutil import _temp_alembic_ini
 
+    heads = io.StringIO()
     with _temp_alembic_ini(f"sqlite:///{folder / 'gradebook.db'}") as ini:
-        alembic = subprocess.Popen([str(pathlib.Path(sys.executable).with_name("alembic")), "-c", ini, "heads"],
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        try:
-            write_course(folder, DERIVATIONS / f"{name}.ipynb")
-        finally:
-            heads, errors = alembic.communicate(timeout=300)
-    assert alembic.returncode == 0, f"alembic heads failed:\n{errors}"
+        command.heads(Config(ini, stdout=heads))
     with contextlib.closing(sqlite3.connect(folder / "gradebook.db")) as db:
-        assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(heads.split()[0],)]
+        assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(heads.getvalue().split()[0],)]
     _nbgrader("generate_assignment", name, cwd=folder)
     released = nbformat.read(folder / "release" / name / f"{name}.ipynb", 4)
     source = nbformat.read(folder / "source" / name / f"{name}.ipynb", 4)
