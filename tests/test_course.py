@@ -515,7 +515,9 @@ def test_an_existing_course_keeps_its_own_config(tmp_path):
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
 def test_make_course_keeps_the_other_assignments(tmp_path):
-    """Only the assignments the tool makes are written; the course's others stay."""
+    """Only the assignments the tool makes are written; the course's others stay.  (-X importtime:
+    a notebook without a graded step runs no step, so the tool imports neither coursework nor
+    SymPy for it.)"""
     folder = tmp_path / "course"
     other = folder / "source" / "homework_1" / "homework_1.ipynb"
     notes = folder / "source" / "00_parameters" / "notes.md"
@@ -524,11 +526,13 @@ def test_make_course_keeps_the_other_assignments(tmp_path):
         path.write_text("the instructor's")
     done = subprocess.run(["make", "-s", "--no-print-directory", "-o", ".venv/.installed", "course",
                            f"COURSE_OUT={folder}", f"COURSE_NOTEBOOKS={PARAMETERS}",
-                           f"PY={sys.executable}"], cwd=ROOT, capture_output=True, text=True,
+                           f"PY={sys.executable} -X importtime"], cwd=ROOT, capture_output=True, text=True,
                           timeout=600, env=dict(os.environ, DDMR_FIGURES_DIR=str(tmp_path / "figures")))
     assert done.returncode == 0, done.stderr
     assert other.read_text() == notes.read_text() == "the instructor's"
     assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
+    imported = {line.split("|")[-1].strip() for line in done.stderr.splitlines() if line.startswith("import time:")}
+    assert "nbgrader.api" in imported and not {"sympy", "coursework"} & imported, "imported for no graded step"
 
 
 @pytest.mark.slow

@@ -306,10 +306,12 @@ def student_notebook(path, quiet: bool = True):
 
     path = pathlib.Path(path)
     notebook = cells.parse(path)
-    coursework = load_coursework()
+    # coursework imports SymPy and wraps ddmr's answer functions (about 0.6 s): only a graded
+    # step runs here, so a notebook without one does not need it
+    coursework = load_coursework() if any(step.has_solution for step in notebook.steps) else None
     # the steps run after the course notebook's own import cell, as a student's kernel runs them
     course_notebook = dataclasses.replace(notebook, imports=IMPORT_LINE + "\n" + notebook.imports)
-    runner = cells.StepRunner(course_notebook, before_cell=coursework.new_cell)
+    runner = cells.StepRunner(course_notebook, before_cell=coursework.new_cell if coursework else None)
     aliases = import_aliases(notebook.imports)
     functions = cells.step_functions(notebook)
     nb = nbformat.read(path, as_version=4)
