@@ -516,8 +516,8 @@ def test_an_existing_course_keeps_its_own_config(tmp_path):
 @pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
 def test_make_course_keeps_the_other_assignments(tmp_path):
     """Only the assignments the tool makes are written; the course's others stay.  (-X importtime:
-    a notebook without a graded step runs no step, so the tool imports neither coursework nor
-    SymPy for it.)"""
+    a notebook without a graded step runs no step, so the tool imports neither coursework, SymPy
+    nor matplotlib for it.)"""
     folder = tmp_path / "course"
     other = folder / "source" / "homework_1" / "homework_1.ipynb"
     notes = folder / "source" / "00_parameters" / "notes.md"
@@ -532,7 +532,8 @@ def test_make_course_keeps_the_other_assignments(tmp_path):
     assert other.read_text() == notes.read_text() == "the instructor's"
     assert (folder / "source" / "00_parameters" / "00_parameters.ipynb").is_file()
     imported = {line.split("|")[-1].strip() for line in done.stderr.splitlines() if line.startswith("import time:")}
-    assert "nbgrader.api" in imported and not {"sympy", "coursework"} & imported, "imported for no graded step"
+    assert "nbgrader.api" in imported and not {"sympy", "coursework", "matplotlib"} & imported, (
+        "imported for no graded step")
 
 
 @pytest.mark.slow

@@ -467,7 +467,9 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    import matplotlib
+    import os
 
-    matplotlib.use("Agg")
+    # the steps draw with Agg; set for matplotlib to read when a step imports it (importing it
+    # here to call matplotlib.use costs 0.15 s where no step runs)
+    os.environ["MPLBACKEND"] = "Agg"
     main(sys.argv[1:])
