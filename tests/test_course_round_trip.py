@@ -34,7 +34,7 @@ def write_course(folder, notebook):
     """`tools/course.py --out folder notebook`, in this process (its coursework put back after)."""
     import matplotlib
 
-    matplotlib.use("Agg")  # as tools/course.py's command line does
+    matplotlib.use("Agg")  # as tools/course.py's command line does (MPLBACKEND=Agg)
     if str(ROOT / "tools") not in sys.path:
         sys.path.insert(0, str(ROOT / "tools"))
     import course
@@ -68,8 +68,9 @@ def test_nbgrader_grades_the_course(tmp_path, monkeypatch):
     heads = io.StringIO()
     with _temp_alembic_ini(f"sqlite:///{folder / 'gradebook.db'}") as ini:
         command.heads(Config(ini, stdout=heads))
+    head = heads.getvalue().split()[0]
     with contextlib.closing(sqlite3.connect(folder / "gradebook.db")) as db:
-        assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(heads.getvalue().split()[0],)]
+        assert db.execute("SELECT version_num FROM alembic_version").fetchall() == [(head,)]
     _nbgrader("generate_assignment", name, cwd=folder)
     released = nbformat.read(folder / "release" / name / f"{name}.ipynb", 4)
     source = nbformat.read(folder / "source" / name / f"{name}.ipynb", 4)
