@@ -220,10 +220,10 @@ def test_every_target_survives_a_reformat_and_renamed_local_variables(tmp_path):
     ruff = pathlib.Path(sys.executable).with_name("ruff")
     subprocess.run([str(ruff), "format", "--isolated", "--line-length", "60", "--quiet",
                     str(copy / "ddmr"), *(str(copy / rel) for rel in mutate.NB.values())], check=True)
+    after = {row: _target_source(copy, row) for row in ROWS}
     moved = [row.name for row in ROWS
              if ast.get_source_segment(before[row][1], before[row][3].node)
-             != ast.get_source_segment(_read(_target_source(copy, row)[0]),
-                                       _target_source(copy, row)[3].node)]
+             != ast.get_source_segment(_read(after[row][0]), after[row][3].node)]
     assert len(moved) >= 20, moved    # the reformat changed the text of most targets
     # rename one local of each target (its first bound local that is not an argument)
     renames = {}   # (path, cell) -> {old: new}
@@ -243,7 +243,7 @@ def test_every_target_survives_a_reformat_and_renamed_local_variables(tmp_path):
     for row in ROWS:
         (original,) = mutate.mutated_files(ROOT, row).items()
         (changed,) = mutate.mutated_files(copy, row).items()
-        where = _target_source(ROOT, row)[0]
+        where = before[row][0]   # the tree under ROOT is read, never written
         back = {new: old for old, new in renames.get((copy / where[0].relative_to(ROOT), where[1]),
                                                      {}).items()}
         if where[1] is None:

@@ -393,27 +393,33 @@ def module_path(root: pathlib.Path, module: str) -> pathlib.Path:
 
 def _step_cells(root: pathlib.Path, key: str, step_name: str) -> tuple[dict, list[int]]:
     """The notebook (its JSON) and the indices of a step's answer and checks cells."""
-    import cells  # tools/cells.py: the layout of the derivation notebooks
     path = root / NB[key]
     try:
-        cells.read_cells(path)
-    except (OSError, cells.StructureError) as error:   # missing, not JSON, no list of cells
-        raise targets.TargetError(f"its file cannot be read ({error})") from None
-    text = path.read_text()
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        text = None   # _parsed's cells.read_cells says what is wrong
     try:
         step = _parsed(path, text).step(step_name)
-    except (cells.StructureError, KeyError) as error:
+    except KeyError as error:
         raise targets.TargetError(str(error).strip('"')) from None
     return json.loads(text), [i for i in (step.index, step.checks_index) if i is not None]
 
 
-@functools.lru_cache(maxsize=32)
-def _parsed(path: pathlib.Path, text: str):
-    """cells.parse of the notebook at path, once per text of it: parsing (and checking) a
-    derivation takes about 50 ms, and each of a notebook's rows asks for it again (the tests
-    ask hundreds of times).  A notebook that does not parse is not kept: it raises each time."""
-    import cells
-    return cells.parse(path)
+@functools.lru_cache(maxsize=64)
+def _parsed(path: pathlib.Path, text: str | None):
+    """cells.parse of the notebook at path, once per text of it: reading, checking and parsing a
+    derivation takes about 50 ms, and each of a notebook's rows asks for it again (the tests ask
+    hundreds of times, over some fifty texts).  A notebook that cannot be read or does not parse
+    is not kept: it raises TargetError each time."""
+    import cells  # tools/cells.py: the layout of the derivation notebooks
+    try:
+        cells.read_cells(path)
+    except (OSError, cells.StructureError) as error:   # missing, not JSON, no list of cells
+        raise targets.TargetError(f"its file cannot be read ({error})") from None
+    try:
+        return cells.parse(path)
+    except cells.StructureError as error:
+        raise targets.TargetError(str(error).strip('"')) from None
 
 
 def mutated_files(root: pathlib.Path, mutation: Mutation) -> dict:
