@@ -12,7 +12,7 @@ from _independent_loop import Loop
 from ddmr import cli, summary
 from ddmr.cli import MARKER
 from ddmr.formatting import round_significant
-from ddmr.report import make_report, robot_key_numbers, run_robot
+from ddmr.report import Report, make_report, robot_key_numbers, run_robot
 from ddmr.robot_file import read_robot_file, robot_from_tables
 from ddmr.verdicts import friction_need, friction_verdict, torque_verdict
 
@@ -175,6 +175,28 @@ def test_a_torque_limit_just_below_and_above_the_peak(short_run):
     peak = max(abs(value) for _, value in peaks.values())
     assert torque_verdict(peaks, peak * (1 + 1e-9)).verdict == "within the limit"
     assert torque_verdict(peaks, peak * (1 - 1e-9)).verdict == "exceeds the limit"
+
+
+def test_a_report_s_figure_is_drawn_once_per_file_with_the_bytes_of_save_figure(short_run, tmp_path,
+                                                                                monkeypatch):
+    """write_report lays each figure out with no drawing: two draws (the SVG, the PNG), not
+    three, and the bytes of save_figure's own layout pass; Fig. 3, of equal aspect, is the one
+    whose limits the layout moves."""
+    import matplotlib.figure
+    from ddmr.figures import MAIN_FIGURES
+    from ddmr.plotting import close, save_figure
+    robot, sim = short_run
+    figures = [MAIN_FIGURES["fig3_path"](sim, robot="Table I") for _ in range(2)]
+    alone = save_figure(figures[0], "fig3_path", tmp_path / "alone")
+    calls, draw = [], matplotlib.figure.Figure.draw
+    monkeypatch.setattr(matplotlib.figure.Figure, "draw",
+                        lambda fig, renderer: calls.append(fig) or draw(fig, renderer))
+    report = Report(robot, sim, {}, [], {"fig3_path": figures[1]})
+    written = cli.write_report(tmp_path / "report", report)
+    assert len(calls) == 2
+    assert [p.read_bytes() for p in written[-2:]] == [p.read_bytes() for p in alone]
+    for fig in figures:
+        close(fig)
 
 
 def test_the_report_runs_the_saturated_batch_only_past_the_limit():
