@@ -307,6 +307,34 @@ def test_a_run_that_dies_is_reported_by_how_it_died(tmp_path, code, detail):
     assert mutate._verdict(outcome) == f"NOT CAUGHT: the run died: {outcome['detail']}"
 
 
+def test_a_run_started_as_the_interrupt_comes_is_ended(tmp_path, monkeypatch):
+    # the interrupt between the run's start and its entry in _RUNNING, which the kill misses
+    popen = subprocess.Popen
+
+    def started_as_interrupted(*args, **kwargs):
+        process = popen(*args, **kwargs)
+        monkeypatch.setattr(mutate, "_STOPPING", True)
+        return process
+    monkeypatch.setattr(mutate.subprocess, "Popen", started_as_interrupted)
+    (outcome,) = mutate._run(_killer(tmp_path, "import time\ntime.sleep(60)"), "00_parameters",
+                             timeout=10)
+    assert outcome == {"status": "died", "detail": "killed by SIGKILL"}
+
+
+def _runs(pid):
+    """The process ids of pid's children, from every thread (mutate starts its runs from a pool)."""
+    return [int(child) for task in pathlib.Path(f"/proc/{pid}/task").iterdir()
+            for child in (task / "children").read_text().split()]
+
+
+def _ended(pid):
+    """Whether process pid has ended (a zombie has)."""
+    try:
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().split()[2] == "Z"
+    except (FileNotFoundError, ProcessLookupError):
+        return True
+
+
 @pytest.mark.slow
 def test_sigterm_removes_the_copies_and_ends_the_runs(tmp_path):
     env = dict(os.environ, TMPDIR=str(tmp_path))
@@ -314,15 +342,17 @@ def test_sigterm_removes_the_copies_and_ends_the_runs(tmp_path):
                                 "Christoffel", "--jobs", "1"], cwd=ROOT, env=env, text=True,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 60
-    while not list(tmp_path.glob("ddmr-mutate-*/m*/derivations")) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert list(tmp_path.glob("ddmr-mutate-*")), "the run never started"
-    time.sleep(2)   # derivations/02 runs for about 20 s
-    process.send_signal(signal.SIGTERM)
+    runs = []
+    while not runs and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+        runs = _runs(process.pid)
+    assert runs and list(tmp_path.glob("ddmr-mutate-*")), "the run never started"
+    process.send_signal(signal.SIGTERM)   # the run just started (derivations/02 runs for 20 s)
     stdout, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, (stdout, stderr)
     assert stderr == "mutate: interrupted; the temporary copies are removed\n"
     assert list(tmp_path.iterdir()) == []
+    assert all(_ended(pid) for pid in runs), "a run outlived the command"
 
 
 def _report(monkeypatch, capsys, outcome_of):

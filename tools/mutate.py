@@ -559,6 +559,8 @@ def _run(folder: pathlib.Path, key: str, steps=(), timeout=TIMEOUT) -> list[dict
     process = subprocess.Popen(command, cwd=folder / DERIVATIONS, env=env, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     _RUNNING.add(process)
+    if _STOPPING:   # the interrupt came as the run started, perhaps after its kill of _RUNNING
+        process.kill()
     try:
         stdout, stderr = process.communicate(timeout=timeout * count)
     except subprocess.TimeoutExpired:
