@@ -156,6 +156,17 @@ def test_the_command_refuses_odd_arguments(args):
     assert result.returncode == 2 and "Traceback" not in result.stderr and "Usage:" in result.stderr
 
 
+def test_the_command_refuses_before_it_imports_numpy(tmp_path):
+    # numpy is 0.16 s of the command's 0.2 s of CPU: it is imported where files are compared
+    result = subprocess.run([sys.executable, "-X", "importtime", str(ROOT / "tools" / "outputs.py"),
+                             str(tmp_path / "missing")], capture_output=True, text=True, cwd=ROOT,
+                            timeout=60)
+    imported = {line.split("|")[-1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")}
+    assert result.returncode == 2 and f"outputs: {tmp_path / 'missing'}: no such folder" in result.stderr
+    assert "numpy" not in imported
+
+
 def test_a_notebook_that_wrote_nothing_or_something_else_is_named(tmp_path):
     expected = outputs.expected_files("derivations/01_kinematics_and_constraints.ipynb")
     assert expected == ("robot_schematic.png", "robot_schematic.svg")

@@ -24,7 +24,8 @@ import pathlib
 import re
 import sys
 
-import numpy as np
+# numpy is imported where files are compared: a refused command line or folder is answered in
+# 0.04 s, not 0.2 s (conftest.py loads this module in every test run, too).
 
 TEXT_SUFFIXES = {".json", ".md", ".txt", ".csv"}
 IMAGE_SUFFIXES = {".png", ".gif"}
@@ -41,6 +42,8 @@ _HASHED_ID = re.compile(r"(?<=[\"#(])(?:p|m|h|image|C[0-9a-f]+_[0-9a-f]+_)[0-9a-
 
 def _svg_tokens(text: str):
     """The SVG as (words, numbers): hashed ids renamed by order of first use, numbers apart."""
+    import numpy as np
+
     names = {}
     text = _HASHED_ID.sub(lambda m: names.setdefault(m.group(0), f"id{len(names)}"), text)
     numbers = [float(n) for n in _NUMBER.findall(text)]
@@ -48,6 +51,8 @@ def _svg_tokens(text: str):
 
 
 def svg_difference(a: str, b: str) -> str | None:
+    import numpy as np
+
     words_a, numbers_a = _svg_tokens(a)
     words_b, numbers_b = _svg_tokens(b)
     if words_a != words_b or len(numbers_a) != len(numbers_b):
@@ -63,6 +68,7 @@ def svg_difference(a: str, b: str) -> str | None:
 
 
 def _frames(path: pathlib.Path):
+    import numpy as np
     from PIL import Image, ImageSequence
 
     with Image.open(path) as image:
@@ -71,6 +77,8 @@ def _frames(path: pathlib.Path):
 
 
 def image_difference(a: pathlib.Path, b: pathlib.Path) -> str | None:
+    import numpy as np
+
     frames_a, frames_b = _frames(a), _frames(b)
     if len(frames_a) != len(frames_b):
         return f"{len(frames_a)} frames against {len(frames_b)}"
