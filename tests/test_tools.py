@@ -271,8 +271,8 @@ def test_runner_bounds_a_cell_that_never_ends(tmp_path):
     before = path.read_bytes()
     runner = _load_runner()
     with pytest.raises(runner.NotebookError) as error, _signals_kept():
-        runner.run(path, timeout=3)
-    assert str(error.value) == (f"{path}: cell 2 ran longer than 3 s, the limit for a cell "
+        runner.run(path, timeout=2)
+    assert str(error.value) == (f"{path}: cell 2 ran longer than 2 s, the limit for a cell "
                                 f"(the notebook is unchanged)")
     assert path.read_bytes() == before and _leftovers(tmp_path) == []
 
