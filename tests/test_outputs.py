@@ -90,6 +90,13 @@ def test_figures_dir_follows_the_variable_then_the_working_directory(tmp_path, m
     assert plotting.figures_dir(cwd=ROOT / "reproduce") == ROOT / "reproduce" / "figures"
 
 
+#: `jupyter nbconvert`: its console script's entry point, with rfc3987_syntax refused first as in
+#: conftest.PYTEST (jsonschema, under nbformat, would compile that module's grammar for the "iri"
+#: format, which nbformat never checks: 1.4 s of CPU).  The same nbconvert and the same kernel.
+NBCONVERT = [sys.executable, "-c", "import sys; sys.modules['rfc3987_syntax'] = None; "
+             "from nbconvert.nbconvertapp import main; sys.exit(main())"]
+
+
 @pytest.mark.slow
 def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     """The issue's case: a copy of reproduce/01 with another t_final, run with nbconvert, must not
@@ -107,9 +114,8 @@ def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     nbformat.write(nb, copy)
     before = {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()}
     env = {k: v for k, v in os.environ.items() if k != plotting.OUTPUT_VARIABLE}
-    subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook", "--execute",
-                    "--output", "ran.ipynb", str(copy)], cwd=tmp_path, env=env, check=True,
-                   capture_output=True)
+    subprocess.run([*NBCONVERT, "--to", "notebook", "--execute", "--output", "ran.ipynb", str(copy)],
+                   cwd=tmp_path, env=env, check=True, capture_output=True)
     assert {p.name for p in (tmp_path / "figures").iterdir()} == {
         "fig3_path.svg", "fig3_path.png", "key_numbers.json"}
     assert {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()} == before
@@ -148,6 +154,17 @@ def test_the_command_on_an_empty_folder_says_nothing_was_written(tmp_path):
 def test_the_command_refuses_odd_arguments(args):
     result = _outputs(*args)
     assert result.returncode == 2 and "Traceback" not in result.stderr and "Usage:" in result.stderr
+
+
+def test_the_command_refuses_before_it_imports_numpy(tmp_path):
+    # numpy is 0.16 s of the command's 0.2 s of CPU: it is imported where files are compared
+    result = subprocess.run([sys.executable, "-X", "importtime", str(ROOT / "tools" / "outputs.py"),
+                             str(tmp_path / "missing")], capture_output=True, text=True, cwd=ROOT,
+                            timeout=60)
+    imported = {line.split("|")[-1].strip() for line in result.stderr.splitlines()
+                if line.startswith("import time:")}
+    assert result.returncode == 2 and f"outputs: {tmp_path / 'missing'}: no such folder" in result.stderr
+    assert "numpy" not in imported
 
 
 def test_a_notebook_that_wrote_nothing_or_something_else_is_named(tmp_path):
