@@ -90,13 +90,6 @@ def test_figures_dir_follows_the_variable_then_the_working_directory(tmp_path, m
     assert plotting.figures_dir(cwd=ROOT / "reproduce") == ROOT / "reproduce" / "figures"
 
 
-#: `jupyter nbconvert`: its console script's entry point, with rfc3987_syntax refused first as in
-#: conftest.PYTEST (jsonschema, under nbformat, would compile that module's grammar for the "iri"
-#: format, which nbformat never checks: 1.4 s of CPU).  The same nbconvert and the same kernel.
-NBCONVERT = [sys.executable, "-c", "import sys; sys.modules['rfc3987_syntax'] = None; "
-             "from nbconvert.nbconvertapp import main; sys.exit(main())"]
-
-
 @pytest.mark.slow
 def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     """The issue's case: a copy of reproduce/01 with another t_final, run with nbconvert, must not
@@ -114,8 +107,9 @@ def test_a_notebook_copied_out_of_the_checkout_writes_next_to_itself(tmp_path):
     nbformat.write(nb, copy)
     before = {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()}
     env = {k: v for k, v in os.environ.items() if k != plotting.OUTPUT_VARIABLE}
-    subprocess.run([*NBCONVERT, "--to", "notebook", "--execute", "--output", "ran.ipynb", str(copy)],
-                   cwd=tmp_path, env=env, check=True, capture_output=True)
+    subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook", "--execute",
+                    "--output", "ran.ipynb", str(copy)], cwd=tmp_path, env=env, check=True,
+                   capture_output=True)
     assert {p.name for p in (tmp_path / "figures").iterdir()} == {
         "fig3_path.svg", "fig3_path.png", "key_numbers.json"}
     assert {p: p.stat().st_mtime_ns for p in (ROOT / "figures").iterdir()} == before
