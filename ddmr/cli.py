@@ -222,24 +222,8 @@ def write_report(folder, report):
         "report.md": lambda path: path.write_text(report.markdown(folder) + "\n"),
         "report.html": lambda path: path.write_text(report.html(folder))})
     for stem, fig in report.figures.items():
-        written += save_figure(_laid_out(fig), stem, folder)
+        written += save_figure(fig, stem, folder)
     return written
-
-
-def _laid_out(fig):
-    """fig laid out by its layout engine, which is then dropped (ddmr.plotting.drop_layout_engine).
-
-    save_figure would lay it out by drawing it whole with the output turned off, then draw it
-    once per file; the layout alone gives the same positions, so Figs 3-9 keep every byte and
-    are drawn twice, not three times (0.4 s of a report's 1.9 s of saving).
-    """
-    from .plotting import drop_layout_engine
-
-    engine = fig.get_layout_engine()
-    if engine is not None:
-        engine.execute(fig)
-        drop_layout_engine(fig)
-    return fig
 
 
 def main(argv=None):

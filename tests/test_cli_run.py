@@ -179,9 +179,9 @@ def test_a_torque_limit_just_below_and_above_the_peak(short_run):
 
 def test_a_report_s_figure_is_drawn_once_per_file_with_the_bytes_of_save_figure(short_run, tmp_path,
                                                                                 monkeypatch):
-    """write_report lays each figure out with no drawing: two draws (the SVG, the PNG), not
-    three, and the bytes of save_figure's own layout pass; Fig. 3, of equal aspect, is the one
-    whose limits the layout moves."""
+    """write_report saves each figure through save_figure, which lays it out with no drawing:
+    two draws (the SVG, the PNG), and the bytes of the figure saved alone; Fig. 3, of equal
+    aspect, is the one whose limits the layout moves."""
     import matplotlib.figure
     from ddmr.figures import MAIN_FIGURES
     from ddmr.plotting import close, save_figure
