@@ -19,7 +19,6 @@ import importlib.util
 import os
 import pathlib
 import shutil
-import sys
 import tempfile
 
 import pytest
@@ -27,15 +26,6 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parent
 OUTPUT_VARIABLE = "DDMR_FIGURES_DIR"  # ddmr.plotting.OUTPUT_VARIABLE (not imported: keep ddmr
                                       # out of pytest's start, so that a broken ddmr fails tests)
-# jsonschema (nbformat's validator) imports rfc3987_syntax, when installed, for its "iri" format
-# checker, and that module compiles an Earley grammar as it is imported: 1.7 s in every pytest
-# worker.  No test checks a format (none passes a format_checker), so the import is refused here;
-# jsonschema then goes without the "iri" checks.  nbval, when loaded, has imported it already.
-sys.modules.setdefault("rfc3987_syntax", None)
-#: `python -m pytest` for a test's own pytest run, with rfc3987_syntax refused before the plugins
-#: load (nbval imports nbformat): 1 s less of CPU in each such run, and the same run.
-PYTEST = [sys.executable, "-c", "import sys; sys.modules['rfc3987_syntax'] = None; import pytest; "
-          "sys.exit(pytest.main(sys.argv[1:]))"]
 
 _spec = importlib.util.spec_from_file_location("ddmr_outputs", ROOT / "tools" / "outputs.py")
 outputs = importlib.util.module_from_spec(_spec)

@@ -21,7 +21,7 @@ def _citation():
     return yaml.safe_load((ROOT / "CITATION.cff").read_text())
 
 
-# jsonschema is imported where it is used (0.15 s since conftest.py keeps its rfc3987_syntax out).
+# jsonschema is imported where it is used (0.15 s: the environment leaves out rfc3987_syntax).
 def test_citation_validates_against_cff_1_2_0_schema():
     import jsonschema
 

@@ -16,7 +16,6 @@ import pytest
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import conftest  # noqa: E402
 from ddmr import plotting  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -204,7 +203,7 @@ def _tree(tmp_path, code):
     notebook = tmp_path / "derivations" / "01_kinematics_and_constraints.ipynb"
     nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(code)]), notebook)
     env = {k: v for k, v in os.environ.items() if k != plotting.OUTPUT_VARIABLE}
-    return subprocess.run([*conftest.PYTEST, "--nbval", "-p", "no:xdist", "-q",
+    return subprocess.run([sys.executable, "-m", "pytest", "--nbval", "-p", "no:xdist", "-q",
                            str(notebook)], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=300)
 

@@ -121,7 +121,7 @@ def test_the_start_up_file_of_the_test_run_perturbs_a_kernel_and_only_it(tmp_pat
 @pytest.mark.parametrize("notebook", SENSITIVE)
 def test_printed_text_survives_a_perturbed_start(notebook, tmp_path):
     env = dict(os.environ, DDMR_FIGURES_DIR=str(tmp_path))
-    result = subprocess.run([*conftest.PYTEST, "--nbval", "-q", "-p", "no:xdist",
+    result = subprocess.run([sys.executable, "-m", "pytest", "--nbval", "-q", "-p", "no:xdist",
                              "-p", "no:cacheprovider", "--perturb", str(SIZE), notebook], cwd=ROOT,
                             env=env, capture_output=True, text=True)
     assert result.returncode == 0, (

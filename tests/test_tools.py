@@ -340,21 +340,6 @@ def test_runner_refuses_odd_arguments(args, status, says):
     assert not {"nbformat", "nbclient", "ddmr"} & set(imported), "imported before the usage"
 
 
-@pytest.mark.slow
-def test_runner_reads_a_notebook_without_the_iri_grammar(tmp_path):
-    # jsonschema compiles rfc3987_syntax's grammar as it is imported (1 s), for a format nbformat
-    # never checks: the runner refuses it, and still reads (and here refuses) a notebook
-    bad = tmp_path / "bad.ipynb"
-    bad.write_text("{not json")
-    result = subprocess.run([sys.executable, "-X", "importtime", str(ROOT / "tools" / "run_notebooks.py"),
-                             str(bad)], capture_output=True, text=True, cwd=ROOT, timeout=120)
-    imported = {line.split("|")[-1].strip() for line in result.stderr.splitlines()
-                if line.startswith("import time:")}
-    assert result.returncode == 1 and f"{bad}" in result.stderr and "Traceback" not in result.stderr
-    # (a refused module is still logged, in microseconds; its grammar's modules are not)
-    assert "nbformat" in imported and not {"rfc3987_syntax.syntax_helpers", "lark"} & imported
-
-
 def test_interrupt_checker_refuses_arguments():
     result = subprocess.run(["bash", str(ROOT / "tools" / "check_interrupts.sh"), "now"],
                             capture_output=True, text=True, timeout=30)

@@ -22,9 +22,6 @@ import time
 
 # nbformat, nbclient and ddmr are imported where a notebook is read or run, not here: importing
 # them takes about 1.7 s, which a mistyped command line should not wait for to hear its usage.
-# Of that, 1 s is jsonschema importing rfc3987_syntax (it compiles a grammar for the "iri" format)
-# when installed; nbformat validates with no format checker, so it is refused: the same checks.
-sys.modules.setdefault("rfc3987_syntax", None)
 
 #: The checkout's figures/, where the notebooks it runs write (ddmr.plotting.figures_dir).
 FIGURES = pathlib.Path(__file__).resolve().parent.parent / "figures"
