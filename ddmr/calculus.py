@@ -14,11 +14,10 @@ ddmr.control.time_derivative does in one step; derivations/06 holds the two agai
 from __future__ import annotations
 
 import sympy as sp
-from sympy.physics.mechanics import dynamicsymbols
 
 from . import control
 from . import kinematics as kin
-from .symbols import omega, t, v
+from .symbols import dynamicsymbols, omega, t, v
 
 __all__ = ["xe", "ye", "phie", "TO_T", "TO_PLAIN", "is_zero", "d_dt", "along_15"]
 

@@ -14,11 +14,10 @@ import functools
 
 import numpy as np
 import sympy as sp
-from sympy.physics.mechanics import dynamicsymbols
 
 from . import kinematics as kin
 from .checks import choice
-from .symbols import d, k1, k2, k3, k4, omega, phi, t, u1, u2, v, x, y
+from .symbols import d, dynamicsymbols, k1, k2, k3, k4, omega, phi, t, u1, u2, v, x, y
 
 __all__ = ["x_r", "y_r", "phi_r", "v_r", "omega_r", "x_e", "y_e", "phi_e", "v_r_dot",
            "omega_r_dot", "e4", "e5", "ERROR_STATE", "KINEMATICS", "VARIANTS", "rotation",

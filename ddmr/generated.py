@@ -80,7 +80,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = '7c6ba3018c819ab359a5888ceabc0703'
+SOURCE_HASH = '851da847a1222eec57ca644e3ddb664c'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 

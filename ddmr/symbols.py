@@ -4,14 +4,23 @@ Import these rather than creating new symbols, so that an expression built in a
 notebook and one built in the library are the same expression.
 """
 import sympy as sp
-from sympy.physics.mechanics import dynamicsymbols
 
-__all__ = ["t", "m_a", "m_w", "I_a", "I_m", "I_w", "L", "d", "R", "k1", "k2", "k3", "k4", "x", "y",
+__all__ = ["t", "dynamicsymbols", "m_a", "m_w", "I_a", "I_m", "I_w", "L", "d", "R", "k1", "k2", "k3", "k4", "x", "y",
            "phi", "theta_R", "theta_L", "v", "omega", "tau_R", "tau_L", "u1", "u2", "PARAMETERS",
            "GAINS", "substitutions"]
 
-#: Time: the very symbol the dynamicsymbols below depend on, so that d/dt of them works.
-t = dynamicsymbols._t
+#: Time: Symbol("t"), the symbol sympy.physics.mechanics.dynamicsymbols depend on too, so that
+#: d/dt works alike on these and on a notebook's own.
+t = sp.Symbol("t")
+
+
+def dynamicsymbols(names):
+    """sympy.physics.mechanics.dynamicsymbols(names): functions of t, named as sp.symbols splits
+    `names`; the same expressions, without importing sympy.physics (whose units cost about 0.1 s
+    of CPU in every process that imports ddmr, the ones that only simulate too)."""
+    functions = sp.symbols(names, cls=sp.Function)
+    return [f(t) for f in functions] if isinstance(functions, tuple) else functions(t)
+
 
 #: Parameters of Table I (all positive; d >= 0 is not expressible, so d is positive here).
 m_a, m_w, I_a, I_m, I_w, L, d, R = sp.symbols("m_a m_w I_a I_m I_w L d R", positive=True)

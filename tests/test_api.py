@@ -34,8 +34,11 @@ def test_import_ddmr_loads_neither_scipy_nor_mujoco():
 
 
 @pytest.mark.slow  # a fresh interpreter importing SymPy and SciPy: about 5 s
-def test_the_batch_entry_point_does_not_load_mujoco():
-    code = "import sys, ddmr; ddmr.simulate_batch; assert 'mujoco' not in sys.modules"
+def test_the_batch_entry_point_loads_neither_mujoco_nor_sympy_physics():
+    # sympy.physics imports its units on first use: about 0.1 s of CPU that a run has no need of
+    code = ("import sys, ddmr; ddmr.simulate_batch; ddmr.simulate; import ddmr.calculus; "
+            "loaded = sorted(m for m in sys.modules if m == 'mujoco' or m.startswith('sympy.physics')); "
+            "assert not loaded, loaded")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
 
 

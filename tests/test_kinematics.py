@@ -79,6 +79,18 @@ def test_coordinate_change_transforms_lambda_and_S():
     assert q_C[1] == kin.q_vector()[1] - d * sp.sin(phi)
 
 
+def test_ddmr_s_dynamicsymbols_are_sympy_mechanics_own():
+    # a notebook mixes the two: the same expressions, differentiated by the same t
+    from sympy.physics.mechanics import dynamicsymbols
+
+    from ddmr import symbols
+    assert symbols.t == dynamicsymbols._t
+    for names in ("x y phi", "v", "x_e, y_e"):
+        ours, theirs = symbols.dynamicsymbols(names), dynamicsymbols(names)
+        assert ours == theirs and sp.srepr(ours) == sp.srepr(theirs), names
+    assert sp.diff(symbols.x * symbols.phi, t) == sp.diff(dynamicsymbols("x") * dynamicsymbols("phi"), t)
+
+
 def test_vectors():
     assert kin.q_vector().shape == (5, 1)
     assert kin.nu_vector() == sp.Matrix([v, omega])
