@@ -13,11 +13,15 @@ ddmr.control.time_derivative does in one step; derivations/06 holds the two agai
 """
 from __future__ import annotations
 
+import zlib
+from fractions import Fraction
+
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from . import control
 from . import kinematics as kin
-from .symbols import dynamicsymbols, omega, t, v
+from .symbols import dynamicsymbols, omega, phi, t, v
 
 __all__ = ["xe", "ye", "phie", "TO_T", "TO_PLAIN", "is_zero", "d_dt", "along_15"]
 
@@ -33,7 +37,8 @@ def is_zero(expr) -> bool:
     """Whether an expression vanishes identically, using sin^2(phi) + cos^2(phi) = 1.
 
     Each entry is brought to ddmr.kinematics.tidy's canonical form (linear in sin(phi)), which is
-    zero exactly when the entry is.
+    zero exactly when the entry is.  An entry that is not zero is mostly told at once, before
+    that: its exact value at one point of the circle is not 0 (see _refuted).
 
     Parameters
     ----------
@@ -55,7 +60,63 @@ def is_zero(expr) -> bool:
     (True, False)
     """
     matrix = expr if isinstance(expr, sp.MatrixBase) else sp.Matrix([expr])
+    if any(_refuted(entry) for entry in matrix):
+        return False
     return matrix.applyfunc(kin.tidy).is_zero_matrix is True
+
+
+#: sin(phi) and cos(phi) at a point of the circle with rational coordinates (3, 4, 5).
+_ON_THE_CIRCLE = {sp.sin(phi): Fraction(3, 5), sp.cos(phi): Fraction(4, 5)}
+#: tidy's view of a generator: sin(phi), cos(phi) as symbols, then expanded (as tidy expands).
+_AS_SYMBOLS = {sp.sin(phi): sp.Symbol("sin_phi"), sp.cos(phi): sp.Symbol("cos_phi")}
+#: What tidy keeps as independent generators, each given a rational value of its own here.
+_GENERATORS = (sp.Symbol, AppliedUndef, sp.Derivative, sp.sin, sp.cos)
+
+
+class _Unsure(Exception):
+    """The exact value cannot be had: a number or function tidy may rewrite, or a zero divisor."""
+
+
+def _refuted(entry) -> bool:
+    """Whether `entry` is certainly not identically zero: its exact value is not 0 with sin(phi),
+    cos(phi) = 3/5, 4/5 and every other generator of tidy's (a symbol, a function of t, a
+    derivative, a sine or cosine of anything else) a rational number fixed by its expanded form.
+
+    An entry that vanishes modulo sin^2 + cos^2 = 1 is 0 at every such point, so a value that is
+    not 0 settles it (a wrong answer: in 1 ms, where tidy takes tens).  False says nothing: a
+    zero value (also by chance), a zero divisor, a Float, a square root, exp, log or tan (which
+    tidy's expand may rewrite) leave it to tidy."""
+    values = {}
+
+    def value(e):
+        if e.is_Rational:
+            return Fraction(int(e.p), int(e.q))
+        if e.is_Add:
+            return sum((value(a) for a in e.args), Fraction(0))
+        if e.is_Mul:
+            product = Fraction(1)
+            for a in e.args:
+                product *= value(a)
+            return product
+        if e.is_Pow and e.exp.is_Integer:
+            base = value(e.base)
+            if base == 0 and e.exp < 0:
+                raise _Unsure
+            return base ** int(e.exp)
+        if e in _ON_THE_CIRCLE:
+            return _ON_THE_CIRCLE[e]
+        if isinstance(e, _GENERATORS):
+            key = sp.srepr(sp.expand(e.xreplace(_AS_SYMBOLS)))  # one value per generator of tidy's
+            if key not in values:
+                digest = zlib.crc32(key.encode())  # the same on every machine and hash seed
+                values[key] = Fraction(1 + digest % 997, 1 + (digest >> 10) % 991)
+            return values[key]
+        raise _Unsure
+
+    try:
+        return value(sp.sympify(entry)) != 0
+    except _Unsure:
+        return False
 
 
 def d_dt(expr):
