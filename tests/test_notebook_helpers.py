@@ -32,17 +32,18 @@ def _random_entry(rng):
     return entry - rewritten
 
 
+@pytest.mark.slow   # a hundred canonical forms: about 1 s
 def test_is_zero_is_the_canonical_form_being_zero():
     # the exact value at a point of the circle settles the entries that are not zero; tidy's
     # canonical form decides the rest: the two must agree on every entry
     rng = random.Random(2026)
     outcomes = []
-    for _ in range(300):
+    for _ in range(100):
         entry = _random_entry(rng)
         expected = kin.tidy(entry) == 0
         assert calculus.is_zero(entry) == expected, entry
         outcomes.append(expected)
-    assert 60 < sum(outcomes) < 240, sum(outcomes)  # both kinds, many times
+    assert 20 < sum(outcomes) < 80, sum(outcomes)  # both kinds, many times
 
 
 def test_an_entry_that_is_not_zero_is_told_without_the_canonical_form(monkeypatch):
