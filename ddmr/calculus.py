@@ -67,8 +67,6 @@ def is_zero(expr) -> bool:
 
 #: sin(phi) and cos(phi) at a point of the circle with rational coordinates (3, 4, 5).
 _ON_THE_CIRCLE = {sp.sin(phi): Fraction(3, 5), sp.cos(phi): Fraction(4, 5)}
-#: tidy's view of a generator: sin(phi), cos(phi) as symbols, then expanded (as tidy expands).
-_AS_SYMBOLS = {sp.sin(phi): sp.Symbol("sin_phi"), sp.cos(phi): sp.Symbol("cos_phi")}
 #: What tidy keeps as independent generators, each given a rational value of its own here.
 _GENERATORS = (sp.Symbol, AppliedUndef, sp.Derivative, sp.sin, sp.cos)
 
@@ -106,7 +104,7 @@ def _refuted(entry) -> bool:
         if e in _ON_THE_CIRCLE:
             return _ON_THE_CIRCLE[e]
         if isinstance(e, _GENERATORS):
-            key = sp.srepr(sp.expand(e.xreplace(_AS_SYMBOLS)))  # one value per generator of tidy's
+            key = sp.srepr(sp.expand(e))  # expanded, as tidy expands: one value per generator
             if key not in values:
                 digest = zlib.crc32(key.encode())  # the same on every machine and hash seed
                 values[key] = Fraction(1 + digest % 997, 1 + (digest >> 10) % 991)
