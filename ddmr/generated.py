@@ -80,7 +80,7 @@ __all__ = [
 ]
 
 #: The hash of the sources below and of SymPy's version (ddmr.codegen.source_hash).
-SOURCE_HASH = 'ce42eb91b206d25a38b0772abcdd66c5'
+SOURCE_HASH = 'd9711fc31ac95aeca47e9b4b226ce09b'
 #: The ddmr modules the functions were generated from.
 SOURCES = ('checks', 'codegen', 'control', 'dynamics', 'files', 'kinematics', 'layout', 'point_a_control', 'symbols')
 

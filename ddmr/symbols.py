@@ -6,8 +6,8 @@ notebook and one built in the library are the same expression.
 import sympy as sp
 
 __all__ = ["t", "dynamicsymbols", "m_a", "m_w", "I_a", "I_m", "I_w", "L", "d", "R", "k1", "k2",
-           "k3", "k4", "x", "y", "phi", "theta_R", "theta_L", "v", "omega", "tau_R", "tau_L", "u1", "u2", "PARAMETERS",
-           "GAINS", "substitutions"]
+           "k3", "k4", "x", "y", "phi", "theta_R", "theta_L", "v", "omega", "tau_R", "tau_L",
+           "u1", "u2", "PARAMETERS", "GAINS", "substitutions"]
 
 #: Time: Symbol("t"), the symbol sympy.physics.mechanics.dynamicsymbols depend on too, so that
 #: d/dt works alike on these and on a notebook's own.
